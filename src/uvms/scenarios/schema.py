@@ -1,0 +1,399 @@
+"""The scenario: every number a run needs, as nested frozen dataclasses (the file's schema).
+
+The scenario file (TOML) has exactly these tables and keys: a table per nested dataclass, an
+array of tables ``[[pushes]]``, and the field names below as keys. Units are SI, angles at this
+edge in degrees with a ``_deg`` suffix, times with ``_s``. Every default is the thesis's value
+(tables 7.1-7.3, 6.1, appendix D) or, where the thesis gives none, a stated assumption.
+Constructors validate and raise ``ValueError`` naming the field; :mod:`uvms.scenarios.load`
+prefixes the dotted path of the table.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from uvms import _validate
+
+__all__ = [
+    "Gains",
+    "SurfaceSpec",
+    "TimingSpec",
+    "TaskSpec",
+    "ArmSpec",
+    "VehicleSpec",
+    "RovSpec",
+    "NomadSpec",
+    "SensorSpec",
+    "PushSpec",
+    "Scenario",
+    "Q_STAR_DEG",
+]
+
+Q_STAR_DEG = (0.0, 45.0, -180.0, 180.0, -45.0, 90.0)  # the thesis's preferred posture (6.4)
+
+
+def _vec(name: str, value: object, n: int) -> tuple[float, ...]:
+    return tuple(float(v) for v in _validate.vector(name, value, n))
+
+
+def _choice(name: str, value: object, options: tuple[str, ...]) -> str:
+    if value not in options:
+        raise ValueError(f"{name}: expected one of {', '.join(options)}, got {value!r}")
+    return str(value)
+
+
+def _set(obj: object, name: str, value: object) -> None:
+    object.__setattr__(obj, name, value)
+
+
+@dataclass(frozen=True)
+class Gains:
+    """PID gains of (6.6) for three axes, u = kp [e + kd e_dot + ki int e]."""
+
+    kp: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    ki: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    kd: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for name in ("kp", "ki", "kd"):
+            _set(self, name, _vec(name, getattr(self, name), 3))
+
+
+@dataclass(frozen=True)
+class SurfaceSpec:
+    """The surface the tool presses on, in w (m).
+
+    kind "plane": ``point`` on it and outward ``normal`` (towards the side the tool comes from).
+    kind "cylinder": ``point`` on its axis, ``axis`` direction, ``radius`` (m); the tool works
+    on its outside. kind "none": no surface (chapter 8: only pushes touch the tool). Keys that
+    the kind does not use must be absent.
+    """
+
+    kind: str = "none"
+    point: tuple[float, float, float] | None = None
+    normal: tuple[float, float, float] | None = None
+    axis: tuple[float, float, float] | None = None
+    radius: float | None = None
+
+    def __post_init__(self) -> None:
+        _choice("kind", self.kind, ("none", "plane", "cylinder"))
+        need, forbid = {
+            "none": ((), ("point", "normal", "axis", "radius")),
+            "plane": (("point", "normal"), ("axis", "radius")),
+            "cylinder": (("point", "axis", "radius"), ("normal",)),
+        }[self.kind]
+        for name in need:
+            if getattr(self, name) is None:
+                raise ValueError(f"{name}: required for a {self.kind}")
+        for name in forbid:
+            if getattr(self, name) is not None:
+                raise ValueError(f"{name}: not a key of kind = {self.kind!r}")
+        if self.point is not None:
+            _set(self, "point", _vec("point", self.point, 3))
+        for name in ("normal", "axis"):
+            if getattr(self, name) is not None:
+                _vec(name, getattr(self, name), 3)
+                _set(
+                    self,
+                    name,
+                    tuple(float(v) for v in _validate.unit_vector(name, getattr(self, name))),
+                )
+        if self.radius is not None:
+            _set(self, "radius", _validate.positive("radius", self.radius))
+
+
+@dataclass(frozen=True)
+class TimingSpec:
+    """Timing of the path parameter s(t) in [0, 1]: 0 before t_start_s, 1 after t_end_s.
+
+    profile "cycloidal": s = tau - sin(2 pi tau)/(2 pi), velocity and acceleration continuous,
+    peak speed 2x the mean; "quintic": minimum jerk 10 tau^3 - 15 tau^4 + 6 tau^5, peak 1.875x;
+    "trapezoid": constant speed between raised-cosine ramps of ``ramp_s`` each, peak
+    1/(1 - ramp/T) x the mean. Continuous velocity in every case.
+    """
+
+    t_start_s: float = 0.0
+    t_end_s: float = 20.0
+    profile: str = "trapezoid"
+    ramp_s: float = 3.0
+
+    def __post_init__(self) -> None:
+        _set(self, "t_start_s", _validate.non_negative("t_start_s", self.t_start_s))
+        _set(self, "t_end_s", _validate.finite_scalar("t_end_s", self.t_end_s))
+        if self.t_end_s <= self.t_start_s:
+            raise ValueError(f"t_end_s: must be > t_start_s ({self.t_start_s}), got {self.t_end_s}")
+        _choice("profile", self.profile, ("cycloidal", "quintic", "trapezoid"))
+        _set(self, "ramp_s", _validate.non_negative("ramp_s", self.ramp_s))
+        if self.profile == "trapezoid" and 2 * self.ramp_s > self.t_end_s - self.t_start_s:
+            raise ValueError("ramp_s: two ramps must fit between t_start_s and t_end_s")
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """What the tool does, from its initial pose x_e0, R_we0 (forward kinematics at t = 0).
+
+    kind "hold": stay at x_e0. "line": move by ``displacement_m`` (w, m). "circle": go
+    ``turns`` times around the cylinder of ``surface`` (``direction`` "ccw" or "cw" about its
+    axis), the tool turning with the surface normal (R_we rotates about the axis).
+    force_n: pressing force (N, >= 0) along the tool axis once in contact; 0 = no force
+    control. force_ramp_s: the force reference rises from 0 over this time (raised cosine).
+    """
+
+    kind: str = "line"
+    displacement_m: tuple[float, float, float] = (0.0, -0.5, 0.0)
+    turns: float = 1.0
+    direction: str = "ccw"
+    timing: TimingSpec = field(default_factory=TimingSpec)
+    force_n: float = 10.0
+    force_ramp_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        _choice("kind", self.kind, ("hold", "line", "circle"))
+        _set(self, "displacement_m", _vec("displacement_m", self.displacement_m, 3))
+        _set(self, "turns", _validate.positive("turns", self.turns))
+        _choice("direction", self.direction, ("ccw", "cw"))
+        _set(self, "force_n", _validate.non_negative("force_n", self.force_n))
+        _set(self, "force_ramp_s", _validate.non_negative("force_ramp_s", self.force_ramp_s))
+
+
+@dataclass(frozen=True)
+class ArmSpec:
+    """Arm controller, upper computer (6.4.2, 6.4.4). Defaults: table 7.1.
+
+    period_s: control period (7 ms). law: "decoupled" (4.32 with 4.43, spherical wrist) or
+    "coupled" (4.23, any arm, six joints solved together). frame: where position and force are controlled, "wrist"
+    (6.1, chapter 7), "world" (table 8.1) or "surface" (5.6, r fixed to the surface normal).
+    selection: diagonal of Sigma, 1 = force control on that axis of the frame (5.6).
+    position, force: PID gains (6.9), (6.8); force gains negative (compression negative).
+    velocity_feedforward: add the reference velocity x_dot_e^d of (6.1) to the PID.
+    orientation: "open_loop" (6.4.1, wrist IK), "rpy" (4.43, 4.44) or "quaternion" (4.43 with a
+    quaternion error). orientation_gains: PID (6.10) of the closed loops (rad -> rad/s).
+    dls_sigma_min: below this smallest singular value of the position Jacobian (m/rad) the
+    inverse becomes damped least squares, damping up to ``dls_lambda_max`` (m/rad); the
+    wrist block J22 (dimensionless) uses ``dls_wrist_sigma_min`` and ``dls_wrist_lambda_max``.
+    joint_model "ideal" (q_dot = u, 4.22) or "first_order" (inner loop, time constant
+    ``joint_time_constant_s``); qd_max_deg_s: joint speed limits (deg/s; assumed 90).
+    """
+
+    period_s: float = 0.007
+    law: str = "decoupled"
+    frame: str = "wrist"
+    selection: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    position: Gains = field(default_factory=lambda: Gains((15, 15, 0), (0.14142,) * 2 + (0,)))
+    force: Gains = field(default_factory=lambda: Gains((0, 0, -0.05), (0, 0, 0.1)))
+    velocity_feedforward: bool = True
+    orientation: str = "open_loop"
+    orientation_gains: Gains = field(default_factory=lambda: Gains((15, 15, 15)))
+    dls_sigma_min: float = 0.02
+    dls_lambda_max: float = 0.02
+    dls_wrist_sigma_min: float = 0.1
+    dls_wrist_lambda_max: float = 0.1
+    joint_model: str = "ideal"
+    joint_time_constant_s: float = 0.01
+    qd_max_deg_s: tuple[float, ...] = (90.0,) * 6
+
+    def __post_init__(self) -> None:
+        _set(self, "period_s", _validate.positive("period_s", self.period_s))
+        _choice("law", self.law, ("decoupled", "coupled"))
+        _choice("frame", self.frame, ("wrist", "world", "surface"))
+        if self.law == "coupled" and self.orientation == "open_loop":
+            raise ValueError('law: "coupled" (4.23) needs orientation = "rpy" or "quaternion"')
+        sel = _vec("selection", self.selection, 3)
+        if any(s not in (0.0, 1.0) for s in sel):
+            raise ValueError(f"selection: each entry must be 0 or 1, got {self.selection!r}")
+        _set(self, "selection", sel)
+        if not isinstance(self.velocity_feedforward, bool):
+            raise ValueError(
+                f"velocity_feedforward: expected true or false, got {self.velocity_feedforward!r}"
+            )
+        _choice("orientation", self.orientation, ("open_loop", "rpy", "quaternion"))
+        _set(self, "dls_sigma_min", _validate.non_negative("dls_sigma_min", self.dls_sigma_min))
+        for name in ("dls_lambda_max", "dls_wrist_sigma_min", "dls_wrist_lambda_max"):
+            _set(self, name, _validate.non_negative(name, getattr(self, name)))
+        _choice("joint_model", self.joint_model, ("ideal", "first_order"))
+        _set(
+            self,
+            "joint_time_constant_s",
+            _validate.positive("joint_time_constant_s", self.joint_time_constant_s),
+        )
+        qd = _validate.vector("qd_max_deg_s", self.qd_max_deg_s, len(self.qd_max_deg_s))
+        if qd.size == 0 or any(v <= 0 for v in qd):
+            raise ValueError(f"qd_max_deg_s: expected speeds > 0, got {self.qd_max_deg_s!r}")
+        _set(self, "qd_max_deg_s", tuple(float(v) for v in qd))
+
+
+@dataclass(frozen=True)
+class VehicleSpec:
+    """Vehicle controller, lower computer (4.3, 6.4.3, 6.6). Defaults: table 7.1.
+
+    period_s: 0.14 s. gains: PID (6.7) on (x_v, y_v, yaw) of the error in the vehicle frame.
+    posture: q* used by the reference (4.48)-(4.50), "thesis" (6.4) or "optimal" (max |det J_p|
+    with q1 = 0, wrist as in (6.4)). hysteresis: the variant (6.5), the vehicle moves only once
+    w(q) < w_low_ratio w(q*), and stops once w(q) > w_high_ratio w(q*).
+    alignment: force alignment of the heading (4.51)-(4.57), on above ``alignment_threshold_n``
+    (F of 4.54, N), filtered by H(s) = 1/(1 + T s), T = ``alignment_filter_s`` (6.6).
+    """
+
+    period_s: float = 0.14
+    gains: Gains = field(default_factory=lambda: Gains((100, 100, 50), (0, 0, 0), (2.5, 2.5, 2.5)))
+    posture: str = "thesis"
+    hysteresis: bool = False
+    w_low_ratio: float = 0.8
+    w_high_ratio: float = 0.95
+    alignment: bool = False
+    alignment_threshold_n: float = 2.0
+    alignment_filter_s: float = 1.0
+
+    def __post_init__(self) -> None:
+        _set(self, "period_s", _validate.positive("period_s", self.period_s))
+        _choice("posture", self.posture, ("thesis", "optimal"))
+        for name in ("hysteresis", "alignment"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name}: expected true or false, got {getattr(self, name)!r}")
+        lo = _validate.positive("w_low_ratio", self.w_low_ratio)
+        hi = _validate.positive("w_high_ratio", self.w_high_ratio)
+        if not lo < hi <= 1.0:
+            raise ValueError(f"w_high_ratio: need w_low_ratio < w_high_ratio <= 1, got {lo}, {hi}")
+        _set(self, "w_low_ratio", lo)
+        _set(self, "w_high_ratio", hi)
+        _set(
+            self,
+            "alignment_threshold_n",
+            _validate.non_negative("alignment_threshold_n", self.alignment_threshold_n),
+        )
+        _set(
+            self,
+            "alignment_filter_s",
+            _validate.positive("alignment_filter_s", self.alignment_filter_s),
+        )
+
+
+@dataclass(frozen=True)
+class RovSpec:
+    """The emulated ROV, reduced model (3.12)-(3.14); defaults: table 6.1."""
+
+    m: tuple[float, float, float] = (215.0, 265.0, 80.0)
+    d_lin: tuple[float, float, float] = (70.0, 100.0, 50.0)
+    d_quad: tuple[float, float, float] = (100.0, 200.0, 100.0)
+
+    def __post_init__(self) -> None:
+        for name in ("m", "d_lin", "d_quad"):
+            _set(self, name, _vec(name, getattr(self, name), 3))
+
+
+@dataclass(frozen=True)
+class NomadSpec:
+    """The Nomad's velocity loop (fig. 3.4); see :class:`uvms.vehicles.NomadParams`."""
+
+    tau_s: float = 0.08
+    v_max: float = 1.0
+    omega_max: float = 3.0
+    a_max: float = 2.0
+    alpha_max: float = 6.0
+
+    def __post_init__(self) -> None:
+        for name in ("tau_s", "v_max", "omega_max", "a_max", "alpha_max"):
+            _set(self, name, _validate.positive(name, getattr(self, name)))
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    """The wrist force/torque sensor (6.2); see :class:`uvms.contact.ForceSensorParams`.
+
+    Order [f; m] in the wrist frame (N, N m). The thesis gives no noise figures: the defaults
+    of the built-in scenarios are stated there. saturation: 0 means no limit on that axis.
+    """
+
+    bias: tuple[float, ...] = (0.0,) * 6
+    noise_std: tuple[float, ...] = (0.0,) * 6
+    time_constant_s: float = 0.0
+    saturation: tuple[float, ...] = (0.0,) * 6
+    sample_rate_hz: float = 8000.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("bias", "noise_std", "saturation"):
+            v = _vec(name, getattr(self, name), 6)
+            if name != "bias" and any(x < 0 for x in v):
+                raise ValueError(f"{name}: each entry must be >= 0, got {getattr(self, name)!r}")
+            _set(self, name, v)
+        _set(
+            self, "time_constant_s", _validate.non_negative("time_constant_s", self.time_constant_s)
+        )
+        _set(self, "sample_rate_hz", _validate.positive("sample_rate_hz", self.sample_rate_hz))
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ValueError(f"seed: expected an integer >= 0, got {self.seed!r}")
+
+
+@dataclass(frozen=True)
+class PushSpec:
+    """An external push on the tool (a person with a board, chapter 8), force in w (N)."""
+
+    t_start_s: float = 5.0
+    duration_s: float = 10.0
+    force_n: tuple[float, float, float] = (-10.0, 0.0, 0.0)
+    rise_s: float = 1.0
+
+    def __post_init__(self) -> None:
+        _set(self, "t_start_s", _validate.non_negative("t_start_s", self.t_start_s))
+        _set(self, "duration_s", _validate.positive("duration_s", self.duration_s))
+        _set(self, "force_n", _vec("force_n", self.force_n, 3))
+        rise = _validate.non_negative("rise_s", self.rise_s)
+        if 2 * rise > self.duration_s:
+            raise ValueError(f"rise_s: 2 * rise_s must be <= duration_s ({self.duration_s})")
+        _set(self, "rise_s", rise)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One run. duration_s > 0; plant_dt_s > 0 (default 1 ms) must divide both control
+    periods into whole ticks. q0_deg: initial joints (deg), default q* (6.4); vehicle0: initial
+    (x m, y m, yaw deg) of D.1. tip_stiffness: K of the compliant tip (N/m, D.3)."""
+
+    name: str = "custom"
+    description: str = ""
+    duration_s: float = 25.0
+    plant_dt_s: float = 0.001
+    q0_deg: tuple[float, ...] = Q_STAR_DEG
+    vehicle0: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    tip_stiffness: float = 800.0
+    surface: SurfaceSpec = field(default_factory=SurfaceSpec)
+    task: TaskSpec = field(default_factory=TaskSpec)
+    arm: ArmSpec = field(default_factory=ArmSpec)
+    vehicle: VehicleSpec = field(default_factory=VehicleSpec)
+    rov: RovSpec = field(default_factory=RovSpec)
+    nomad: NomadSpec = field(default_factory=NomadSpec)
+    sensor: SensorSpec = field(default_factory=SensorSpec)
+    pushes: tuple[PushSpec, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"name: expected a non-empty string, got {self.name!r}")
+        if not isinstance(self.description, str):
+            raise ValueError(f"description: expected a string, got {self.description!r}")
+        _set(self, "duration_s", _validate.positive("duration_s", self.duration_s))
+        dt = _validate.positive("plant_dt_s", self.plant_dt_s)
+        _set(self, "plant_dt_s", dt)
+        for name, period in (
+            ("arm.period_s", self.arm.period_s),
+            ("vehicle.period_s", self.vehicle.period_s),
+        ):
+            ticks = period / dt
+            if abs(ticks - round(ticks)) > 1e-6 * ticks or round(ticks) < 1:
+                raise ValueError(f"{name}: {period} s is not a whole number of plant_dt_s ({dt} s)")
+        _set(
+            self,
+            "q0_deg",
+            tuple(float(v) for v in _validate.vector("q0_deg", self.q0_deg, len(self.q0_deg))),
+        )
+        _set(self, "vehicle0", _vec("vehicle0", self.vehicle0, 3))
+        _set(self, "tip_stiffness", _validate.positive("tip_stiffness", self.tip_stiffness))
+        if self.task.kind == "circle" and self.surface.kind != "cylinder":
+            raise ValueError(
+                'task.kind: a circle follows the cylinder of [surface]; set surface.kind = "cylinder"'
+            )
+        if self.task.force_n > 0 and self.surface.kind == "none":
+            raise ValueError("task.force_n: force control needs a [surface]")
+        if not math.isfinite(self.duration_s / dt) or self.duration_s / dt > 1e8:
+            raise ValueError(f"duration_s: {self.duration_s / dt:.3g} plant steps is too many")

@@ -1,0 +1,189 @@
+"""Run a scenario: build the plant and controllers, step them on integer ticks, log.
+
+The scheduler counts plant ticks k (t = k dt, no float drift). The vehicle controller runs
+when k is a multiple of its period in ticks (140 ms), the arm controller when k is a multiple
+of its own (7 ms), in that order, and each holds its output until its next update (Drake's
+periodic events). One log row is written at every arm tick, before the plant moves on.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from uvms.arms import optimize_posture, zebra_zero
+from uvms.arms.base import Arm
+from uvms.contact import CompliantTip, Cylinder, ForceSensorParams, Plane, Push
+from uvms.control.arm import ArmController, ArmInputs
+from uvms.control.vehicle import VehicleController, VehicleInputs
+from uvms.frames import Mounting, pose_in_world, zenom_mounting
+from uvms.scenarios.schema import Q_STAR_DEG, Scenario, SurfaceSpec
+from uvms.sim.plant import Plant
+from uvms.sim.result import Log, Result
+from uvms.tasks import force_reference, task_from_spec
+from uvms.vehicles import NomadParams, Rov3Params
+
+__all__ = ["simulate", "build_surface", "preferred_posture"]
+
+
+def build_surface(spec: SurfaceSpec) -> Plane | Cylinder | None:
+    """The surface object of a scenario's [surface] table (None for kind "none")."""
+    if spec.kind == "plane":
+        return Plane(spec.point, spec.normal)
+    if spec.kind == "cylinder":
+        return Cylinder(spec.point, spec.axis, spec.radius)
+    return None
+
+
+def preferred_posture(arm: Arm, posture: str) -> np.ndarray:
+    """q* (6,) rad: the thesis's (6.4), or the maximum of |det J_p| with q1 = 0 (6.2, 6.3)."""
+    q_thesis = np.radians(Q_STAR_DEG)
+    if posture == "thesis":
+        return q_thesis
+    q_opt, _ = optimize_posture(arm, free_joints=(1, 2), fixed={0: 0.0}, q0=q_thesis)
+    return np.asarray(q_opt)
+
+
+def _sensor_params(s: Scenario) -> ForceSensorParams:
+    sp = s.sensor
+    sat = [math.inf if v == 0 else v for v in sp.saturation]
+    return ForceSensorParams(
+        np.array(sp.bias), np.array(sp.noise_std), sp.time_constant_s, np.array(sat),
+        sp.sample_rate_hz, sp.seed,
+    )  # fmt: skip
+
+
+def simulate(
+    scenario: Scenario,
+    progress: Callable[[float], None] | None = None,
+    arm: Arm | None = None,
+    mounting: Mounting | None = None,
+) -> Result:
+    """Run ``scenario`` and return its :class:`Result` (one row per arm tick).
+
+    progress: called with the fraction done (0..1) about every 1 % of the run.
+    arm, mounting: default the Zebra-Zero on the ZENOM (appendix D). A run whose state turns
+    non-finite stops there: the result is then marked ``complete=False`` with the reason.
+    """
+    s = scenario
+    arm = zebra_zero() if arm is None else arm
+    mounting = zenom_mounting() if mounting is None else mounting
+    dt = s.plant_dt_s
+    n_arm = round(s.arm.period_s / dt)
+    n_veh = round(s.vehicle.period_s / dt)
+    n_ticks = round(s.duration_s / dt)
+    surface = build_surface(s.surface)
+    q0 = np.radians(np.array(s.q0_deg))
+    if q0.shape != (arm.n,):
+        raise ValueError(f"q0_deg: expected {arm.n} joints, got {q0.size}")
+    if not arm.within_limits(q0):
+        raise ValueError(f"q0_deg: {list(s.q0_deg)} is outside the joint limits")
+    eta0 = np.array([s.vehicle0[0], s.vehicle0[1], math.radians(s.vehicle0[2])])
+    T_we0 = pose_in_world(arm.fk(q0), eta0, mounting)
+    axis = (None, None) if s.surface.kind != "cylinder" else (s.surface.point, s.surface.axis)
+    task = task_from_spec(s.task, T_we0[:3, 3], T_we0[:3, :3], *axis)
+    q_star = preferred_posture(arm, s.vehicle.posture)
+
+    pushes = tuple(Push(p.t_start_s, p.duration_s, p.force_n, p.rise_s) for p in s.pushes)
+    plant = Plant(
+        arm, mounting, surface, CompliantTip(s.tip_stiffness), _sensor_params(s),
+        Rov3Params(s.rov.m, s.rov.d_lin, s.rov.d_quad),
+        NomadParams(s.nomad.tau_s, s.nomad.v_max, s.nomad.omega_max, s.nomad.a_max,
+                    s.nomad.alpha_max),
+        pushes, dt, s.arm.joint_time_constant_s if s.arm.joint_model == "first_order" else None,
+    )  # fmt: skip
+    arm_ctl = ArmController(arm, mounting, s.arm, s.tip_stiffness)
+    veh_ctl = VehicleController(arm, mounting, s.vehicle, q_star)
+    arm_ctl.reset()
+    veh_ctl.reset()
+
+    st = plant.initial_state(q0, eta0)
+    log = Log(n_ticks // n_arm + 1)
+    u = np.zeros(arm.n)
+    veh = None
+    counts = {"dls_ticks": 0, "joint_limited_ticks": 0, "sensor_saturated_ticks": 0}
+    limited_since_log = False
+    stop_reason = ""
+    every = max(1, n_ticks // 100)
+    wall0 = time.perf_counter()
+    for k in range(n_ticks + 1):
+        t = k * dt
+        limited_since_log |= st.joint_limited
+        if k % n_veh == 0 or k % n_arm == 0:
+            ref = task(t)
+            wrench = np.asarray(st.reading.wrench)
+        if k % n_veh == 0:
+            veh = veh_ctl.step(VehicleInputs(st.nomad.eta, st.q, wrench, ref))
+        if k % n_arm == 0:
+            f_d, f_d_dot = force_reference(s.task.force_n, s.task.force_ramp_s, t)
+            normal = None
+            if surface is not None and s.arm.frame == "surface":
+                normal = surface.normal(surface.closest_point(st.x_rigid_w))
+            out = arm_ctl.step(
+                ArmInputs(st.q, st.nomad.eta, st.nomad.eta_dot, wrench, ref, f_d, f_d_dot, normal)
+            )
+            u = out.u
+            limited = out.limited or limited_since_log
+            limited_since_log = False
+            sat = bool(np.any(st.reading.saturated))
+            counts["dls_ticks"] += out.dls
+            counts["joint_limited_ticks"] += limited
+            counts["sensor_saturated_ticks"] += sat
+            _log_row(log, t, st, ref, out, veh, f_d, veh_ctl, sat, limited)
+            if not np.all(np.isfinite(u)) or not np.all(np.isfinite(st.nomad.eta)):
+                stop_reason = f"the state became non-finite at t = {t:.3f} s"
+                break
+        if k == n_ticks:
+            break
+        st = plant.step(st, u, veh.tau, (k + 1) * dt)
+        if progress is not None and (k + 1) % every == 0:
+            progress((k + 1) / n_ticks)
+    meta = {
+        "q_star_deg": np.degrees(q_star).tolist(),
+        "x_e0_w": T_we0[:3, 3].tolist(),
+        "w_star": veh_ctl.w_star,
+        "wall_time_s": time.perf_counter() - wall0,
+        "plant_ticks": n_ticks,
+        **counts,
+    }
+    data = log.data[: log.n]
+    return Result(s, data, log.names, meta, complete=not stop_reason, stop_reason=stop_reason)
+
+
+def _log_row(log, t, st, ref, out, veh, f_d, veh_ctl, sat, limited) -> None:
+    tip = st.tip
+    ee = st.x_rigid_w if tip is None else tip.x_tip_w
+    wrench = st.reading.wrench
+    log.append(
+        {
+            "t": t,
+            "ee_x": ee,
+            "ee_ref_x": ref.x_w,
+            "force_x": wrench[:3],
+            "veh_x": st.nomad.eta,
+            "veh_ref_x": veh.eta_ref,
+            "q1": st.q,
+            "veh_force_x": st.tau_E6[:2],
+            "torque_x": wrench[3:],
+            "force_ref_z": -f_d,
+            "ep_x": out.e_x_r,
+            "ef_z": out.e_f_r[2],
+            "ori_err": out.ori_err,
+            "ee_rigid_x": st.x_rigid_w,
+            "penetration": 0.0 if tip is None else tip.delta,
+            "u1": out.u,
+            "veh_u": st.nu,
+            "veh_tau_x": veh.tau,
+            "veh_moment_z": st.tau_E6[5],
+            "push_x": st.push_w,
+            "manipulability": veh_ctl.manipulability(st.q),
+            "heading_offset": veh.mu,
+            "vehicle_moving": float(veh.moving),
+            "dls_active": float(out.dls),
+            "joint_limited": float(limited),
+            "sensor_saturated": float(sat),
+        }
+    )
