@@ -206,13 +206,19 @@ class ArmController:
             J11, J21, J22 = J[:3, :3], J[3:, :3], J[3:, 3:]
             if s.orientation == "open_loop":  # (6.4.1): wrist joints to the IK of R_bp^d
                 R_bp_d = R_wb.T @ ref.R_we @ (R_be.T @ R_bp)
-                q_o_d = arm.wrist_ik(R_bp_d, q[:3], q[3:])  # type: ignore[attr-defined]
-                u_o = (q_o_d - q[3:]) / s.period_s
                 S_r = skew(r_b)
-                # tool velocity J11 u_p + (J21 u_p + J22 u_o) x r_b = v_e_b, solved for u_p
-                u_p, d = dls_solve(
-                    J11 - S_r @ J21, v_e_b + S_r @ J22 @ u_o, s.dls_sigma_min, s.dls_lambda_max
-                )
+                q_p_next = q[:3]
+                for _ in range(2):  # IK at the arm joints expected at the next tick
+                    q_o_d = arm.wrist_ik(R_bp_d, q_p_next, q[3:])  # type: ignore[attr-defined]
+                    u_o = (q_o_d - q[3:]) / s.period_s
+                    # tool velocity J11 u_p + (J21 u_p + J22 u_o) x r_b = v_e_b, for u_p
+                    u_p, d = dls_solve(
+                        J11 - S_r @ J21,
+                        v_e_b + S_r @ J22 @ u_o,
+                        s.dls_sigma_min,
+                        s.dls_lambda_max,
+                    )
+                    q_p_next = q[:3] + u_p * s.period_s
             else:  # (4.32) with x_dot_ffe, then (4.43)
                 u_p, d = dls_solve(
                     J11, v_e_b - np.cross(omega_p_b, r_b), s.dls_sigma_min, s.dls_lambda_max

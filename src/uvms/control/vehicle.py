@@ -38,7 +38,7 @@ __all__ = ["VehicleInputs", "VehicleOutput", "VehicleController", "heading_of"]
 
 def heading_of(R_wv_: np.ndarray) -> float:
     """Heading phi (rad) of D.1 of a vehicle orientation (3, 3), its rotation about z only."""
-    return math.atan2(R_wv_[1, 0], R_wv_[0, 0]) + math.pi / 2
+    return float(wrap_angle(math.atan2(R_wv_[1, 0], R_wv_[0, 0]) + math.pi / 2))
 
 
 class VehicleInputs(NamedTuple):
@@ -106,6 +106,8 @@ class VehicleController:
         """Control tau for this period (Eqs. 4.48-4.59, 6.5, 6.7)."""
         s = self.spec
         eta = np.asarray(inp.eta, dtype=float)
+        if self.phi_prev is None:  # unwrap the heading reference next to the vehicle's own
+            self.phi_prev = float(eta[2])
         x_ref, phi_star = self.reference(inp.ref)
         if s.hysteresis:  # (6.5), fig. 6.6
             w = self.manipulability(np.asarray(inp.q, dtype=float))
