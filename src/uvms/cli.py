@@ -1,24 +1,158 @@
 """Command line: a thin layer over the library.
 
-Exit status: 0 on success, 2 on bad input (one line naming the field or file), 1 otherwise.
+Commands: ``posture`` (fig. 6.5 and the pose at q*), ``list`` (the built-in scenarios), ``run``
+(one scenario to ``signals.csv``, ``scenario.toml`` and figures) and ``reproduce`` (the
+thesis's five cases and a report). Exit status: 0 on success, 2 on bad input (one line naming
+the field or file), 1 otherwise (one line; ``UVMS_DEBUG=1`` shows the traceback).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any, TextIO
 
 import numpy as np
 
 from uvms import __version__
-
-Q_STAR_DEG = (0.0, 45.0, -180.0, 180.0, -45.0, 90.0)  # the thesis's preferred posture (6.4)
+from uvms.scenarios import (
+    BUILTIN_SECTIONS,
+    Q_STAR_DEG,
+    Scenario,
+    builtin_names,
+    load_scenario_with_overrides,
+    scenario_to_toml,
+)
 
 
 class UsageError(Exception):
     """Bad input from the command line; reported in one line with exit status 2."""
+
+
+class Progress:
+    """The ``progress`` callback of :func:`uvms.sim.simulate`: one line on ``stream``.
+
+    On a terminal the line is rewritten in place (``\\r``) at each new percent; otherwise a
+    line is printed at each 10 %. ``fraction`` is the part of the run done, 0..1.
+    """
+
+    def __init__(self, name: str, duration_s: float, stream: TextIO) -> None:
+        self.name, self.duration_s, self.stream = name, duration_s, stream
+        self.tty = bool(getattr(stream, "isatty", lambda: False)())
+        self.shown = -1 if self.tty else 0  # a log gets 10 %, 20 %, ... 100 %
+
+    def __call__(self, fraction: float) -> None:
+        pct = int(100 * min(max(float(fraction), 0.0), 1.0))
+        step = pct if self.tty else pct // 10 * 10
+        if step <= self.shown:
+            return
+        self.shown = step
+        t = fraction * self.duration_s
+        line = f"{self.name}  {step:3d}%  {t:.1f}/{self.duration_s:.1f} s"
+        self.stream.write(f"\r{line}" if self.tty else line + "\n")
+        self.stream.flush()
+
+    def done(self) -> None:
+        if self.tty and self.shown >= 0:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+def _load(name_or_path: str, assignments: Sequence[str]) -> Scenario:
+    try:
+        return load_scenario_with_overrides(name_or_path, assignments)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _simulate(scenario: Scenario, source: str) -> Any:
+    from uvms.sim import simulate
+
+    progress = Progress(scenario.name, scenario.duration_s, sys.stderr)
+    try:
+        return simulate(scenario, progress=progress)
+    except ValueError as exc:  # the simulator's own checks of the scenario (q0 in limits ...)
+        raise UsageError(f"{source}: {exc}") from None
+    finally:
+        progress.done()
+
+
+def _write_scenario(scenario: Scenario, path: Path, how: str) -> Path:
+    how = " ".join(how.split())  # a comment line, whatever the --set values hold
+    header = (
+        f"# The resolved scenario of `{how}` (uvms {__version__}),\n"
+        f"# every value written out, defaults included. Re-run it with\n"
+        f"# uvms run {path}\n\n"
+    )
+    path.write_text(header + scenario_to_toml(scenario), encoding="utf-8")
+    return path
+
+
+def _stopped(name: str, result: Any) -> bool:
+    if result.complete:
+        return False
+    print(f"uvms: {name} stopped early: {result.stop_reason}", file=sys.stderr)
+    return True
+
+
+def _list(args: argparse.Namespace) -> int:
+    for name in builtin_names():
+        scenario = _load(name, ())
+        print(f"{name:<14} {BUILTIN_SECTIONS[name]:<6} {scenario.description}")
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
+    scenario = _load(args.scenario, args.set)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    how = " ".join(["uvms run", args.scenario] + [f"--set {a}" for a in args.set])
+    written = [_write_scenario(scenario, out / "scenario.toml", how)]
+    result = _simulate(scenario, args.scenario)
+    written.insert(0, result.to_csv(out / "signals.csv"))
+    if not args.no_figures:
+        from uvms.report.figures import write_run_figures
+
+        written += list(write_run_figures(result, out))
+    n_rows, n_cols = np.shape(result.data)
+    print(f"{scenario.name}: {n_rows} rows x {n_cols} signals")
+    for path in written:
+        print(f"wrote {path}")
+    return 1 if _stopped(scenario.name, result) else 0
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    names = list(dict.fromkeys(args.only)) if args.only else list(builtin_names())
+    for name in names:
+        if name not in BUILTIN_SECTIONS:
+            raise UsageError(
+                f"--only: {name!r} is not a built-in scenario (built-ins: "
+                f"{', '.join(builtin_names())})"
+            )
+    scenarios = {name: _load(name, args.set) for name in names}  # all checked before any run
+    out = Path(args.out)
+    results = {}
+    stopped = False
+    for name, scenario in scenarios.items():
+        run_dir = out / name
+        run_dir.mkdir(parents=True, exist_ok=True)
+        how = " ".join(["uvms reproduce --only", name] + [f"--set {a}" for a in args.set])
+        _write_scenario(scenario, run_dir / "scenario.toml", how)
+        results[name] = _simulate(scenario, name)
+        csv_path = results[name].to_csv(run_dir / "signals.csv")
+        print(f"{name}: {len(results[name].data)} rows, wrote {csv_path}")
+        stopped |= _stopped(name, results[name])
+    from uvms.report.reproduce import write_reproduction
+
+    summary = write_reproduction(results, out)
+    print(f"{summary.n_pass} checks pass, {summary.n_fail} fail")
+    print(f"wrote {summary.md_path}")
+    print(f"wrote {summary.html_path}")
+    return 0 if summary.n_fail == 0 and not stopped else 1
 
 
 def _posture(args: argparse.Namespace) -> int:
@@ -94,6 +228,28 @@ def build_parser() -> argparse.ArgumentParser:
         help="six joint angles in degrees (default: q* of Eq. 6.4)",
     )
     p.set_defaults(func=_posture)
+
+    p = sub.add_parser("list", help="list the built-in scenarios")
+    p.set_defaults(func=_list)
+
+    set_help = (
+        "override a value of the scenario, e.g. task.force_n=12, surface.normal=[-1,0,0], "
+        "arm.orientation=quaternion, pushes.0.t_start_s=3 (repeatable)"
+    )
+    p = sub.add_parser("run", help="run one scenario: signals.csv, scenario.toml, figures")
+    p.add_argument("scenario", help=f"a built-in ({', '.join(builtin_names())}) or a .toml file")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
+    p.add_argument("--no-figures", action="store_true", help="write no figures")
+    p.set_defaults(func=_run)
+
+    p = sub.add_parser("reproduce", help="run the thesis's five cases and write the report")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument(
+        "--only", action="extend", nargs="+", metavar="NAME", help="run only these built-ins"
+    )
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
+    p.set_defaults(func=_reproduce)
     return parser
 
 
@@ -103,14 +259,21 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except UsageError as exc:
-        print(f"uvms: error: {exc}", file=sys.stderr)
+        print(f"uvms: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("uvms: interrupted", file=sys.stderr)
         return 1
-    except OSError as exc:
-        print(f"uvms: error: {exc}", file=sys.stderr)
+    except Exception as exc:
+        if os.environ.get("UVMS_DEBUG") == "1":
+            raise
+        print(f"uvms: error: {type(exc).__name__}: {_one_line(exc)}", file=sys.stderr)
+        print("run with UVMS_DEBUG=1 for a traceback", file=sys.stderr)
         return 1
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split("\n"))
 
 
 if __name__ == "__main__":

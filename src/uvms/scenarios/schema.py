@@ -125,6 +125,8 @@ class TimingSpec:
             raise ValueError(f"t_end_s: must be > t_start_s ({self.t_start_s}), got {self.t_end_s}")
         _choice("profile", self.profile, ("cycloidal", "quintic", "trapezoid"))
         _set(self, "ramp_s", _validate.non_negative("ramp_s", self.ramp_s))
+        if self.profile == "trapezoid" and self.ramp_s == 0.0:
+            raise ValueError("ramp_s: must be > 0 for a trapezoid (continuous velocity)")
         if self.profile == "trapezoid" and 2 * self.ramp_s > self.t_end_s - self.t_start_s:
             raise ValueError("ramp_s: two ramps must fit between t_start_s and t_end_s")
 
@@ -140,12 +142,12 @@ class TaskSpec:
     control. force_ramp_s: the force reference rises from 0 over this time (raised cosine).
     """
 
-    kind: str = "line"
+    kind: str = "hold"
     displacement_m: tuple[float, float, float] = (0.0, -0.5, 0.0)
     turns: float = 1.0
     direction: str = "ccw"
     timing: TimingSpec = field(default_factory=TimingSpec)
-    force_n: float = 10.0
+    force_n: float = 0.0
     force_ramp_s: float = 0.0
 
     def __post_init__(self) -> None:
@@ -162,8 +164,9 @@ class ArmSpec:
     """Arm controller, upper computer (6.4.2, 6.4.4). Defaults: table 7.1.
 
     period_s: control period (7 ms). law: "decoupled" (4.32 with 4.43, spherical wrist) or
-    "coupled" (4.23, any arm, six joints solved together). frame: where position and force are controlled, "wrist"
-    (6.1, chapter 7), "world" (table 8.1) or "surface" (5.6, r fixed to the surface normal).
+    "coupled" (4.23, any arm, six joints solved together). frame: where position and force
+    are controlled, "wrist" (6.1, chapter 7), "world" (table 8.1) or "surface" (5.6, r
+    fixed to the surface normal).
     selection: diagonal of Sigma, 1 = force control on that axis of the frame (5.6).
     position, force: PID gains (6.9), (6.8); force gains negative (compression negative).
     velocity_feedforward: add the reference velocity x_dot_e^d of (6.1) to the PID.
@@ -391,7 +394,8 @@ class Scenario:
         _set(self, "tip_stiffness", _validate.positive("tip_stiffness", self.tip_stiffness))
         if self.task.kind == "circle" and self.surface.kind != "cylinder":
             raise ValueError(
-                'task.kind: a circle follows the cylinder of [surface]; set surface.kind = "cylinder"'
+                "task.kind: a circle follows the cylinder of [surface]; "
+                'set surface.kind = "cylinder"'
             )
         if self.task.force_n > 0 and self.surface.kind == "none":
             raise ValueError("task.force_n: force control needs a [surface]")
