@@ -138,6 +138,25 @@ class ArmController:
         # J_R(phi)^-1 of (4.43) is the bounded map from RPY rates to omega (2.20)
         return rpy_to_omega(phi) @ (J_R_d @ ref.omega_w + u_phi), False
 
+    def _wrist_command(
+        self, R_bp_d: np.ndarray, q_p: np.ndarray, q: np.ndarray, J22: np.ndarray, R_bp: np.ndarray
+    ) -> tuple[np.ndarray, bool]:
+        """Open-loop wrist (6.4.1): joint rates reaching the IK of R_bp^d in one period.
+
+        When no wrist solution lies within the limits, turn the wrist towards R_bp^d by the
+        quaternion error instead (deadbeat rate, clipped by the limits later) and report it.
+        """
+        T = self.spec.period_s
+        try:
+            q_o_d = self.arm.wrist_ik(R_bp_d, q_p, q[3:])  # type: ignore[attr-defined]
+        except ValueError:
+            omega_b = quaternion_error(R_bp, R_bp_d) / T
+            u_o, _ = dls_solve(
+                J22, omega_b, self.spec.dls_wrist_sigma_min, self.spec.dls_wrist_lambda_max
+            )
+            return u_o, False
+        return (q_o_d - q[3:]) / T, True
+
     def _limit(self, q: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, bool]:
         """Scale u to the speed limits (direction kept), then stop joints at a position limit."""
         scale = float(
@@ -191,7 +210,10 @@ class ArmController:
 
         J = arm.jacobian(q, point="wrist")  # base frame, [linear; angular] of the wrist
         r_b = T_be[:3, 3] - T_bp[:3, 3]  # b_(R_bp p_x_e): wrist centre to tool, base frame
-        dls = False
+        dls, wrist_limited = False, False
+        if not np.all(np.isfinite(v_e_b)):  # a diverging loop: let the caller stop the run
+            nan = np.full(arm.n, np.nan)
+            return ArmOutput(nan, e_x_r, e_f_r, R_wr, x_e_w, R_we, np.nan, False, False)
         if s.law == "coupled" or s.orientation != "open_loop":
             omega_cmd, dls_o = self._omega_cmd(R_we, ref)
             dls |= dls_o
@@ -209,8 +231,8 @@ class ArmController:
                 S_r = skew(r_b)
                 q_p_next = q[:3]
                 for _ in range(2):  # IK at the arm joints expected at the next tick
-                    q_o_d = arm.wrist_ik(R_bp_d, q_p_next, q[3:])  # type: ignore[attr-defined]
-                    u_o = (q_o_d - q[3:]) / s.period_s
+                    u_o, reachable = self._wrist_command(R_bp_d, q_p_next, q, J22, R_bp)
+                    wrist_limited |= not reachable
                     # tool velocity J11 u_p + (J21 u_p + J22 u_o) x r_b = v_e_b, for u_p
                     u_p, d = dls_solve(
                         J11 - S_r @ J21,
@@ -230,6 +252,7 @@ class ArmController:
             dls |= d
             u = np.concatenate((u_p, u_o))
         u, limited = self._limit(q, u)
+        limited |= wrist_limited
         return ArmOutput(
             u, e_x_r, e_f_r, R_wr, x_e_w, R_we, rotation_angle(R_we, ref.R_we), dls, limited
         )

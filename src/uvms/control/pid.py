@@ -48,7 +48,7 @@ class PidGains:
         if self.u_max is None:
             u_max = np.full(n, np.inf)
         else:
-            u_max = np.array(self.u_max, dtype=float).reshape(-1)
+            u_max = _number_array("u_max", self.u_max).reshape(-1).copy()
             if u_max.shape != (n,) or np.any(np.isnan(u_max)) or np.any(u_max <= 0):
                 raise ValueError(f"u_max: expected {n} values > 0 (or inf), got {self.u_max!r}")
         u_max.setflags(write=False)
@@ -61,22 +61,34 @@ class PidGains:
 
     @classmethod
     def of(cls, kp: object, ki: object = 0.0, kd: object = 0.0, u_max: object = None) -> PidGains:
-        """Gains from scalars or sequences; scalars ki, kd are broadcast to kp's length."""
-        kp_a = np.atleast_1d(np.asarray(kp, dtype=float))
+        """Gains from scalars or sequences; scalars ki, kd, u_max are broadcast to kp's length."""
+        kp_a = _validate.vector("kp", np.atleast_1d(_number_array("kp", kp)), np.size(kp))
         n = kp_a.size
+        if n == 0:
+            raise ValueError("kp: expected at least one axis")
 
-        def b(v: object) -> np.ndarray:
-            a = np.atleast_1d(np.asarray(v, dtype=float))
+        def b(name: str, v: object) -> np.ndarray:
+            a = np.atleast_1d(_number_array(name, v))
             return np.full(n, a[0]) if a.size == 1 else a
 
-        return cls(kp_a, b(ki), b(kd), None if u_max is None else b(u_max))
+        return cls(kp_a, b("ki", ki), b("kd", kd), None if u_max is None else b("u_max", u_max))
+
+
+def _number_array(name: str, value: object) -> np.ndarray:
+    if isinstance(value, str | bytes):
+        raise ValueError(f"{name}: expected numbers, got the string {value!r}")
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers, got {value!r}") from None
 
 
 class Pid:
     """Discrete PID of (6.6) with explicit state; ``step(e)`` once per period ``dt``.
 
     State: ``integral`` (n,), integral of e (unit of e times s); ``e_prev`` (n,) or None.
-    ``saturated`` (n,) bool: the axes clipped at the last step.
+    ``saturated`` (n,) bool: the axes whose unclipped output exceeded the limit at the last
+    step (with the integral then frozen, the output may sit just inside the limit).
     """
 
     def __init__(self, gains: PidGains, dt: float) -> None:
