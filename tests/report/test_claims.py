@@ -258,7 +258,7 @@ FAILING = [
     ("C6", "line-approach", {"penetration": -1.0}, math.inf),
     ("C7", "line-approach", {"force_z": -9.0}, 9.0),
     ("C8", "line-approach", {"ee_x": X_E0[0] + 0.018}, -18.0),
-    ("C9", "line-approach", {"q5": math.radians(Q_STAR_DEG[4] - 0.5)}, -0.5),
+    ("C9", "line-approach", {"q5": math.radians(Q_STAR_DEG[4])}, 0.0),
     ("C10", "circle", {"ee_ref_x": lambda t, s: s["ee_ref_x"] + 0.008 * (t > 5)}, None),
     ("C11", "circle", {"force_z": lambda t, s: -10.0 * (1 - np.exp(-t / 2.0))}, None),
     ("C11", "circle", {"force_z": -9.0}, 9.0),

@@ -252,31 +252,38 @@ def _contact_time(cid: str, case: str) -> Claim:
     return Claim(cid, case, text, "about 1 s (figs 7.8, 7.9)", tol, evaluate)
 
 
+def _q_star_deg(r: Result) -> np.ndarray:
+    """q* of the run (deg), from its meta, else the thesis's (6.4)."""
+    return np.asarray(r.meta.get("q_star_deg", Q_STAR_DEG), dtype=float)
+
+
 def _more_stretched(cid: str, case: str, other: str) -> Claim:
     window_s, joints = 1.0, (2, 3, 5)
     tol = (
-        f"mean over the last {window_s:g} s of q2, q3 and q5 minus {other}'s: all three > 0 "
-        "(the thesis's literal 'maiores', signed angles)"
+        f"mean over the last {window_s:g} s of |q - q*| for q2, q3 and q5 minus {other}'s: "
+        "all three > 0"
     )
 
     def evaluate(results: Mapping[str, Result]) -> Measured:
         a, b = results[case], results[other]
-        diff = [
-            math.degrees(
-                _mean(a[f"q{k}"][_last(a, window_s)]) - _mean(b[f"q{k}"][_last(b, window_s)])
-            )
-            for k in joints
-        ]
-        text = ", ".join(f"dq{k} = {d:+.3f} deg" for k, d in zip(joints, diff, strict=True))
+        q_star = _q_star_deg(a)
+
+        def deflection(r: Result, k: int) -> float:
+            q = math.degrees(_mean(r[f"q{k}"][_last(r, window_s)]))
+            return abs(q - q_star[k - 1])
+
+        diff = [deflection(a, k) - deflection(b, k) for k in joints]
+        text = ", ".join(f"d|q{k} - q*| = {d:+.3f} deg" for k, d in zip(joints, diff, strict=True))
         return _measured(tol, text, min(diff), all(d > 0.0 for d in diff))
 
     text = (
-        f"The arm ends more stretched than in {other}: final q2, q3 and q5 larger "
-        "(the thesis says 'maiores', larger, read here as signed angles)."
+        f"The arm ends more stretched than in {other}: q2, q3 and q5 further from q* (the "
+        "thesis: 'maiores, indicando a maior deflexão'; as signed angles q2 is smaller here)."
     )
     return Claim(
-        cid, case, text, "larger q2, q3, q5 (fig. 7.14 vs 7.7)", tol, evaluate, (case, other)
-    )
+        cid, case, text, "larger deflection of q2, q3, q5 (fig. 7.14 vs 7.7)", tol, evaluate,
+        (case, other),
+    )  # fmt: skip
 
 
 def _circle_tracking(cid: str, case: str) -> Claim:
@@ -377,7 +384,7 @@ def _back_at_q_star(cid: str, case: str) -> Claim:
 
     def evaluate(results: Mapping[str, Result]) -> Measured:
         r = results[case]
-        q_star = np.asarray(r.meta.get("q_star_deg", Q_STAR_DEG), dtype=float)
+        q_star = _q_star_deg(r)
         d = np.abs(_wrap_deg(_q_deg(r, len(r.t) - 1) - q_star))[:3]
         text = ", ".join(f"|dq{k}| = {v:.2f} deg" for k, v in enumerate(d, start=1))
         return _measured(tol, text, float(d.max()), float(d.max()) < tol_deg)
