@@ -192,3 +192,40 @@ def test_optimal_posture_changes_the_vehicle_reference():
     assert r.meta["q_star_deg"][1] == pytest.approx(31.31, abs=0.05)
     assert r.meta["q_star_deg"][2] == pytest.approx(-160.73, abs=0.05)
     assert np.hypot(r["veh_ref_x"][0], r["veh_ref_y"][0]) > 0.01
+
+
+def test_hysteresis_keeps_the_vehicle_still_until_the_arm_loses_manipulability():
+    """(6.5): with the band [0.8, 0.95] w(q*), the vehicle stays put while the tool moves out
+    along +x and the arm stretches; it moves once w(q) falls below 0.8 w(q*)."""
+    base = load_scenario("tracking")
+    task = dataclasses.replace(
+        base.task, displacement_m=(0.16, 0.0, 0.0), timing=TimingSpec(0.0, 6.0, "trapezoid", 2.0)
+    )
+    s = dataclasses.replace(
+        base,
+        duration_s=10.0,
+        pushes=(),
+        task=task,
+        vehicle=dataclasses.replace(base.vehicle, hysteresis=True, alignment=False),
+    )
+    r = simulate(s)
+    moving = r["vehicle_moving"] > 0
+    first = int(np.argmax(moving))
+    assert first > 0 and moving.any()
+    w_star = r.meta["w_star"]
+    # the switch is checked at vehicle ticks (every 20 rows): it comes within one period
+    assert np.all(r["manipulability"][: max(0, first - 20)] >= 0.8 * w_star)
+    assert r["manipulability"][first] < 0.8 * w_star
+    still = np.hypot(r["veh_x"][:first], r["veh_y"][:first])
+    assert still.max() < 1e-3  # only the sensor noise (tau_E) moves it before the switch
+    assert np.hypot(r["veh_x"][-1], r["veh_y"][-1]) > 0.05
+
+
+def test_first_order_joints_still_settle_the_force():
+    """Joints with a 10 ms inner velocity loop (fig. 4.2) instead of q_dot = u: the line with
+    contact still settles at 10 N."""
+    base = load_scenario("line-contact")
+    arm = dataclasses.replace(base.arm, joint_model="first_order", joint_time_constant_s=0.01)
+    r = simulate(dataclasses.replace(base, duration_s=4.0, arm=arm))
+    assert r.complete
+    assert np.mean(-r["force_z"][r.t > 3.0]) == pytest.approx(10.0, abs=0.3)
