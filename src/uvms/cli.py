@@ -250,6 +250,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
     p.set_defaults(func=_reproduce)
+    # commands of the runtime, the benchmarks and the sweeps live beside their code
+    import importlib
+    import importlib.util
+
+    for module in ("uvms.runtime.cli", "uvms.bench.cli", "uvms.sweep.cli"):
+        if importlib.util.find_spec(module.rsplit(".", 1)[0]) and importlib.util.find_spec(module):
+            importlib.import_module(module).add_commands(sub, set_help)
     return parser
 
 
