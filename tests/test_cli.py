@@ -204,8 +204,8 @@ def test_unexpected_error_exits_1_and_uvms_debug_reraises(tmp_path, capsys, fake
     assert "uvms: error: RuntimeError: boom" in err and "UVMS_DEBUG=1" in err
     assert "Traceback" not in err
     monkeypatch.setenv("UVMS_DEBUG", "1")
-    with pytest.raises(RuntimeError, match="boom"):
-        main(["run", "tracking", "--out", str(tmp_path)])
+    with pytest.raises(RuntimeError, match="boom"):  # the first run's files are there: --force
+        main(["run", "tracking", "--out", str(tmp_path), "--force"])
 
 
 def test_reproduce_runs_each_case_into_its_directory(tmp_path, capsys, fakes):

@@ -4,14 +4,23 @@ Commands: ``posture`` (fig. 6.5 and the pose at q*), ``list`` (the built-in scen
 (one scenario to ``signals.csv``, ``scenario.toml`` and figures) and ``reproduce`` (the
 thesis's five cases and a report). Exit status: 0 on success, 2 on bad input (one line naming
 the field or file), 1 otherwise (one line; ``UVMS_DEBUG=1`` shows the traceback).
+
+Output of ``run`` and ``reproduce`` (docs/safety.md): ``--out`` must be empty or new unless
+``--force``. Every file is written under a temporary name and renamed; the marker file
+``INCOMPLETE`` is written first and removed only once the run finished whole, when
+``manifest.json`` (``"complete": true``, each file's size and SHA-256) is written last. A run
+stopped early, failed or interrupted leaves ``INCOMPLETE`` saying why and a manifest with
+``"complete": false`` (or none at all).
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
@@ -81,6 +90,123 @@ def _simulate(scenario: Scenario, source: str) -> Any:
         progress.done()
 
 
+MARKER = "INCOMPLETE"
+MANIFEST = "manifest.json"
+
+
+def _write_atomic(path: Path, text: str) -> Path:
+    """Write ``text`` to ``path`` whole: a temporary file in the same folder, then a rename."""
+    tmp = path.with_name(path.name + ".part")
+    try:
+        with tmp.open("w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def _files(out: Path) -> dict[str, tuple[int, int]]:
+    """Relative path -> (size, mtime_ns) of every file under ``out``."""
+    return {
+        p.relative_to(out).as_posix(): (p.stat().st_size, p.stat().st_mtime_ns)
+        for p in sorted(out.rglob("*"))
+        if p.is_file()
+    }
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with path.open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+class _Output:
+    """The ``--out`` folder of one command: refused when not empty (unless ``force``), marked
+    ``INCOMPLETE`` from the start, and given ``manifest.json`` at :meth:`finish`.
+
+    Used as a context manager: an exception (Ctrl-C included) leaves ``INCOMPLETE`` saying
+    so, and no manifest.
+    """
+
+    def __init__(self, out: str, force: bool, how: str) -> None:
+        self.out, self.how = Path(out), how
+        if self.out.exists() and not self.out.is_dir():
+            raise UsageError(f"--out: {self.out} exists and is not a directory")
+        if self.out.is_dir() and any(self.out.iterdir()) and not force:
+            raise UsageError(f"--out: {self.out} is not empty (add --force to write over it)")
+        try:
+            self.out.mkdir(parents=True, exist_ok=True)
+            if force:
+                self._remove_previous()
+            self._mark("running: started " + time.strftime("%Y-%m-%dT%H:%M:%S%z"))
+        except OSError as exc:
+            raise UsageError(f"--out: cannot write to {self.out}: {exc.strerror or exc}") from None
+        self.before = _files(self.out)
+
+    def _remove_previous(self) -> None:
+        """With --force: the files an earlier uvms run listed in its manifest, and the manifest."""
+        manifest = self.out / MANIFEST
+        try:
+            listed = json.loads(manifest.read_text("utf-8")).get("files", {})
+        except (OSError, ValueError, AttributeError):
+            listed = {}
+        root = self.out.resolve()
+        for name in listed if isinstance(listed, dict) else ():
+            path = (self.out / str(name)).resolve()
+            if path.is_relative_to(root) and path != root and path.is_file():
+                path.unlink()
+        manifest.unlink(missing_ok=True)
+
+    def _mark(self, status: str) -> None:
+        _write_atomic(
+            self.out / MARKER,
+            f"This output is not complete: {status}\nCommand: {self.how}\n"
+            "A finished run removes this file and writes manifest.json.\n",
+        )
+
+    def __enter__(self) -> _Output:
+        return self
+
+    def __exit__(self, kind: type | None, exc: BaseException | None, tb: object) -> None:
+        if exc is None:
+            return
+        what = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
+        try:
+            self._mark(f"{what}: {type(exc).__name__}: {_one_line(exc)}")
+        except OSError:
+            pass
+
+    def finish(self, complete: bool, reason: str, runs: dict[str, Any] | None = None) -> None:
+        """Write the manifest (the files this command wrote) and, if complete, drop the marker."""
+        now = _files(self.out)
+        written = sorted(
+            name
+            for name, stat in now.items()
+            if name not in (MARKER, MANIFEST) and self.before.get(name) != stat
+        )
+        manifest = {
+            "complete": complete,
+            "stop_reason": reason,
+            "command": self.how,
+            "uvms": __version__,
+            "runs": runs or {},
+            "files": {
+                name: {"bytes": now[name][0], "sha256": _sha256(self.out / name)}
+                for name in written
+            },
+        }
+        if not complete:
+            self._mark(f"stopped early: {reason}")
+        _write_atomic(self.out / MANIFEST, json.dumps(manifest, indent=2) + "\n")
+        if complete:
+            (self.out / MARKER).unlink(missing_ok=True)
+
+
 def _write_scenario(scenario: Scenario, path: Path, how: str) -> Path:
     how = " ".join(how.split())  # a comment line, whatever the --set values hold
     header = (
@@ -88,8 +214,7 @@ def _write_scenario(scenario: Scenario, path: Path, how: str) -> Path:
         f"# every value written out, defaults included. Re-run it with\n"
         f"# uvms run {path}\n\n"
     )
-    path.write_text(header + scenario_to_toml(scenario), encoding="utf-8")
-    return path
+    return _write_atomic(path, header + scenario_to_toml(scenario))
 
 
 def _stopped(name: str, result: Any) -> bool:
@@ -108,16 +233,20 @@ def _list(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     scenario = _load(args.scenario, args.set)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     how = " ".join(["uvms run", args.scenario] + [f"--set {a}" for a in args.set])
-    written = [_write_scenario(scenario, out / "scenario.toml", how)]
-    result = _simulate(scenario, args.scenario)
-    written.insert(0, result.to_csv(out / "signals.csv"))
-    if not args.no_figures:
-        from uvms.report.figures import write_run_figures
+    with _Output(args.out, args.force, how) as output:
+        out = output.out
+        written = [_write_scenario(scenario, out / "scenario.toml", how)]
+        result = _simulate(scenario, args.scenario)
+        written.insert(0, result.to_csv(out / "signals.csv"))
+        from uvms.viz import write_replay
 
-        written += list(write_run_figures(result, out))
+        written.append(write_replay(result, out / "replay.html"))
+        if not args.no_figures:
+            from uvms.report.figures import write_run_figures
+
+            written += list(write_run_figures(result, out))
+        output.finish(result.complete, result.stop_reason)
     n_rows, n_cols = np.shape(result.data)
     print(f"{scenario.name}: {n_rows} rows x {n_cols} signals")
     for path in written:
@@ -134,21 +263,32 @@ def _reproduce(args: argparse.Namespace) -> int:
                 f"{', '.join(builtin_names())})"
             )
     scenarios = {name: _load(name, args.set) for name in names}  # all checked before any run
-    out = Path(args.out)
-    results = {}
-    stopped = False
-    for name, scenario in scenarios.items():
-        run_dir = out / name
-        run_dir.mkdir(parents=True, exist_ok=True)
-        how = " ".join(["uvms reproduce --only", name] + [f"--set {a}" for a in args.set])
-        _write_scenario(scenario, run_dir / "scenario.toml", how)
-        results[name] = _simulate(scenario, name)
-        csv_path = results[name].to_csv(run_dir / "signals.csv")
-        print(f"{name}: {len(results[name].data)} rows, wrote {csv_path}")
-        stopped |= _stopped(name, results[name])
-    from uvms.report.reproduce import write_reproduction
+    how_all = " ".join(
+        ["uvms reproduce"]
+        + [f"--only {n}" for n in args.only or ()]
+        + [f"--set {a}" for a in args.set]
+    )
+    with _Output(args.out, args.force, how_all) as output:
+        out = output.out
+        results = {}
+        stopped = False
+        for name, scenario in scenarios.items():
+            run_dir = out / name
+            run_dir.mkdir(parents=True, exist_ok=True)
+            how = " ".join(["uvms reproduce --only", name] + [f"--set {a}" for a in args.set])
+            _write_scenario(scenario, run_dir / "scenario.toml", how)
+            results[name] = _simulate(scenario, name)
+            csv_path = results[name].to_csv(run_dir / "signals.csv")
+            print(f"{name}: {len(results[name].data)} rows, wrote {csv_path}")
+            stopped |= _stopped(name, results[name])
+        from uvms.report.reproduce import write_reproduction
 
-    summary = write_reproduction(results, out)
+        summary = write_reproduction(results, out)
+        runs = {
+            n: {"complete": r.complete, "stop_reason": r.stop_reason} for n, r in results.items()
+        }
+        reasons = "; ".join(f"{n}: {r.stop_reason}" for n, r in results.items() if not r.complete)
+        output.finish(not stopped, reasons, runs)
     print(f"{summary.n_pass} checks pass, {summary.n_fail} fail")
     print(f"wrote {summary.md_path}")
     print(f"wrote {summary.html_path}")
@@ -236,11 +376,13 @@ def build_parser() -> argparse.ArgumentParser:
         "override a value of the scenario, e.g. task.force_n=12, surface.normal=[-1,0,0], "
         "arm.orientation=quaternion, pushes.0.t_start_s=3 (repeatable)"
     )
+    force_help = "write into a non-empty --out (replacing the files of an earlier run)"
     p = sub.add_parser("run", help="run one scenario: signals.csv, scenario.toml, figures")
     p.add_argument("scenario", help=f"a built-in ({', '.join(builtin_names())}) or a .toml file")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
     p.add_argument("--no-figures", action="store_true", help="write no figures")
+    p.add_argument("--force", action="store_true", help=force_help)
     p.set_defaults(func=_run)
 
     p = sub.add_parser("reproduce", help="run the thesis's five cases and write the report")
@@ -249,6 +391,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--only", action="extend", nargs="+", metavar="NAME", help="run only these built-ins"
     )
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
+    p.add_argument("--force", action="store_true", help=force_help)
     p.set_defaults(func=_reproduce)
     # commands of the runtime, the benchmarks and the sweeps live beside their code
     import importlib

@@ -89,9 +89,10 @@ def test_header_states_the_assumed_numbers(report):
 
 
 def test_no_temporary_files_are_left(report):
-    _, out, _ = report
+    results, out, _ = report
     assert not [p for p in out.rglob("*") if p.name.endswith(".part")]
-    assert {p.name for p in out.iterdir()} == {"figures", "report.md", "report.html"}
+    expected = {"figures", "report.md", "report.html"} | set(results)  # NAME/replay.html
+    assert {p.name for p in out.iterdir()} == expected
 
 
 def test_missing_cases_are_reported_not_run(tmp_path):

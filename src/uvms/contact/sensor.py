@@ -183,7 +183,9 @@ def sensor_step(
     how often it is read). Between samples the last reading is returned unchanged.
 
     A non-finite input is never let into the filter: the call returns the held reading with
-    ``rejected=True`` and the state unchanged (so the next call retries the sample). A wrong
+    ``rejected=True`` and the state unchanged (so the next call retries the sample). The same
+    holds when a finite input would overflow the filter to a non-finite value (an absurd
+    magnitude, near 1e308): the filter state is always finite. A wrong
     shape, a non-finite ``t`` or a ``t`` before the last sample raise ``ValueError``.
     Returns ``(reading, new_state)``.
     """
@@ -205,16 +207,19 @@ def sensor_step(
     bit_gen = np.random.PCG64(0)
     bit_gen.state = state.rng_state
     n = np.random.Generator(bit_gen).standard_normal(6)
-    u = w + params.bias
-    if params.time_constant > 0.0:
-        a = math.exp(-1.0 / (params.sample_rate_hz * params.time_constant))
-        a_m = a**m
-        # m filter steps at once, exactly: the noise of the m samples adds up to one Gaussian
-        # of variance std^2 (1 - a)^2 sum_i a^(2i) = std^2 (1 - a)(1 - a^(2m)) / (1 + a).
-        gain = math.sqrt((1.0 - a) * (1.0 - a_m * a_m) / (1.0 + a))
-        y = a_m * state.y + (1.0 - a_m) * u + gain * params.noise_std * n
-    else:
-        y = u + params.noise_std * n
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is checked below
+        u = w + params.bias
+        if params.time_constant > 0.0:
+            a = math.exp(-1.0 / (params.sample_rate_hz * params.time_constant))
+            a_m = a**m
+            # m filter steps at once, exactly: the noise of the m samples adds up to one Gaussian
+            # of variance std^2 (1 - a)^2 sum_i a^(2i) = std^2 (1 - a)(1 - a^(2m)) / (1 + a).
+            gain = math.sqrt((1.0 - a) * (1.0 - a_m * a_m) / (1.0 + a))
+            y = a_m * state.y + (1.0 - a_m) * u + gain * params.noise_std * n
+        else:
+            y = u + params.noise_std * n
+    if not np.all(np.isfinite(y)):  # overflow: the filter never keeps a non-finite value
+        return ForceReading(state.output, state.saturated, False, True), state
     y = _frozen(y)
     output, saturated = _saturate(params, y)
     new_state = ForceSensorState(y, output, saturated, t_sample, k, bit_gen.state)

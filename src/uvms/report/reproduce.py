@@ -1,9 +1,10 @@
 """The reproduction report: the thesis's claims of chapters 7 and 8 against this run's results.
 
 :func:`write_reproduction` writes into one folder the thesis's figures (``figures/fig_7_1.png``
-... and the manipulability map ``figures/fig_6_5.png``), ``report.md`` and ``report.html`` (one
-self-contained page, inline CSS, figures by relative path). Every file is written under a
-temporary name and renamed once complete, so a reader never sees half a file.
+... and the manipulability map ``figures/fig_6_5.png``), each case's 3-D replay
+``NAME/replay.html`` (:func:`uvms.viz.write_replay`), ``report.md`` and ``report.html`` (one
+self-contained page, inline CSS, figures and replays by relative path). Every file is written
+under a temporary name and renamed once complete, so a reader never sees half a file.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 import html
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from urllib.parse import quote
 
@@ -31,6 +32,7 @@ from uvms.report.figures import (
 from uvms.report.posture import plot_manipulability_map
 from uvms.scenarios.schema import Q_STAR_DEG, Scenario
 from uvms.sim.result import Result
+from uvms.viz import write_replay
 
 __all__ = ["ReproductionSummary", "write_reproduction"]
 
@@ -74,6 +76,7 @@ class _Content:
     evaluated: tuple[tuple[Claim, Measured], ...]
     figures: Mapping[str, tuple[_Fig, ...]]
     posture: _Posture
+    replays: Mapping[str, str] = field(default_factory=dict)  # case -> replay.html, relative
 
 
 # --- files ------------------------------------------------------------------------------------
@@ -102,6 +105,15 @@ def _write_figures(name: str, r: Result, out: Path) -> tuple[_Fig, ...]:
     else:
         titles, paths = generic_titles(name), write_generic_figures(r, figs / _safe(name))
     return tuple(_Fig(titles[k], _rel(p, out)) for k, p in paths.items())
+
+
+def _write_replay(name: str, r: Result, out: Path) -> str | None:
+    """``NAME/replay.html``, the run in 3-D (relative path), or None when no row has a pose."""
+    (out / _safe(name)).mkdir(parents=True, exist_ok=True)
+    try:
+        return _rel(write_replay(r, out / _safe(name) / "replay.html"), out)
+    except ValueError:
+        return None
 
 
 def _safe(name: str) -> str:
@@ -285,6 +297,8 @@ def _markdown(c: _Content) -> str:
         rows = _claim_rows(c, case)
         if rows:
             out += _md_table(_CLAIM_HEAD, [_claim_cells(cl, m) for cl, m in rows])
+        if case in c.replays:
+            out += [f"[3-D replay of {case}]({quote(c.replays[case])})", ""]
         out += [f"![{_md_cell(f.title)}]({quote(f.rel)})" for f in c.figures.get(case, ())] + [""]
     out += ["## Preferred posture", "", _posture_text(c.posture), ""]
     out += [f"![{c.posture.fig.title}]({quote(c.posture.fig.rel)})", ""]
@@ -358,6 +372,11 @@ def _html(c: _Content) -> str:
         rows = _claim_rows(c, case)
         if rows:
             out += _html_claims(rows)
+        if case in c.replays:
+            out.append(
+                f'<p class="replay"><a href="{_esc(quote(c.replays[case]))}">'
+                f"3-D replay of {_esc(case)}</a> (opens offline in the browser)</p>"
+            )
         out += [_html_figure(f) for f in c.figures.get(case, ())]
     out += ["<h2>Preferred posture</h2>", f"<p>{_esc(_posture_text(c.posture))}</p>"]
     out += [_html_figure(c.posture.fig), "</body>", "</html>", ""]
@@ -373,14 +392,18 @@ def write_reproduction(
     """Write the reproduction report of ``results`` (case name -> Result) into ``out_dir``.
 
     Writes ``figures/fig_7_1.png`` ... for each built-in case run (other cases: the generic
-    figure set under ``figures/<name>/``), ``figures/fig_6_5.png``, ``report.md`` and
-    ``report.html``. Claims of cases not in ``results`` are listed as NOT RUN.
+    figure set under ``figures/<name>/``), ``figures/fig_6_5.png``, ``<name>/replay.html``
+    (linked from each case's section), ``report.md`` and ``report.html``. Claims of cases not in
+    ``results`` are listed as NOT RUN.
     """
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     evaluated = tuple(evaluate_claims(results))
     figures = {name: _write_figures(name, r, out) for name, r in results.items()}
-    content = _Content(results, _cases(results, evaluated), evaluated, figures, _write_posture(out))
+    replays = {name: rel for name, r in results.items() if (rel := _write_replay(name, r, out))}
+    content = _Content(
+        results, _cases(results, evaluated), evaluated, figures, _write_posture(out), replays
+    )
     md_path = _write_text(out / "report.md", _markdown(content))
     html_path = _write_text(out / "report.html", _html(content))
     n_pass, n_fail, n_not = _totals(evaluated)

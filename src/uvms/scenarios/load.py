@@ -108,7 +108,12 @@ def _scalar(hint: object, value: object, path: str) -> object:
         if hint is field_type:
             # a TOML boolean is a Python int: it fits only a bool field
             if isinstance(value, fits) and (hint is bool or not isinstance(value, bool)):
-                return float(value) if hint is float else value  # type: ignore[arg-type]
+                if hint is not float:
+                    return value
+                try:
+                    return float(value)  # type: ignore[arg-type]
+                except OverflowError:  # a TOML integer past the float range
+                    raise ValueError(f"{path}: {_show(value)[:20]}... is too large") from None
             raise ValueError(f"{path}: expected {want}, got {_kind(value)} {_show(value)}")
     raise TypeError(f"{path}: unsupported field type {hint!r}")  # a schema change to follow
 
@@ -152,7 +157,8 @@ def _build(cls: type, data: object, path: str) -> object:
         if key not in known:
             close = difflib.get_close_matches(str(key), known, n=1)
             hint = f", did you mean {close[0]!r}?" if close else ""
-            raise ValueError(f"{prefix}{key}: unknown key{hint} (known: {', '.join(known)})")
+            shown = key if re.fullmatch(r"[A-Za-z0-9_-]+", str(key)) else _show(key)  # quoted
+            raise ValueError(f"{prefix}{shown}: unknown key{hint} (known: {', '.join(known)})")
         kwargs[key] = _convert(hints[key], value, prefix + key)
     try:
         return cls(**kwargs)
@@ -180,9 +186,13 @@ def _read(name_or_path: str | os.PathLike[str]) -> tuple[str, str, str]:
     if isinstance(name_or_path, str) and name_or_path in BUILTIN_SECTIONS:
         return builtin_path(name_or_path).read_text("utf-8"), f"{name_or_path}.toml", name_or_path
     path = Path(name_or_path)
-    if path.is_dir() and (path / "scenario.toml").is_file():  # the DIR of an earlier run
-        path = path / "scenario.toml"
-    if not path.is_file():
+    try:
+        if path.is_dir() and (path / "scenario.toml").is_file():  # the DIR of an earlier run
+            path = path / "scenario.toml"
+        is_file = path.is_file()
+    except (OSError, ValueError) as exc:  # a NUL byte, a name too long, ...
+        raise ValueError(f"{os.fspath(name_or_path)!r}: not a usable path: {exc}") from None
+    if not is_file:
         raise ValueError(
             f"{os.fspath(name_or_path)}: no such scenario file or built-in name "
             f"(built-ins: {', '.join(builtin_names())})"
@@ -196,13 +206,16 @@ def _read(name_or_path: str | os.PathLike[str]) -> tuple[str, str, str]:
 def load_scenario_dict(name_or_path: str | os.PathLike[str]) -> tuple[dict[str, Any], str]:
     """The parsed (unvalidated) table of a built-in or a file, and its source for messages.
 
-    A file without a ``name`` key gets the file's stem as its name.
+    A file without a ``name`` key gets the file's stem as its name. An empty file (nothing
+    but blanks and comments) is an error, not the default scenario.
     """
     text, source, default_name = _read(name_or_path)
     try:
         d = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:  # the message gives "(at line L, column C)"
         raise ValueError(f"{source}: invalid TOML: {exc}") from None
+    if not d:
+        raise ValueError(f"{source}: empty scenario file (no keys)")
     d.setdefault("name", default_name)
     return d, source
 

@@ -26,6 +26,7 @@ __all__ = [
     "NomadSpec",
     "SensorSpec",
     "PushSpec",
+    "StabilitySpec",
     "Scenario",
     "Q_STAR_DEG",
 ]
@@ -177,6 +178,15 @@ class ArmSpec:
     wrist block J22 (dimensionless) uses ``dls_wrist_sigma_min`` and ``dls_wrist_lambda_max``.
     joint_model "ideal" (q_dot = u, 4.22) or "first_order" (inner loop, time constant
     ``joint_time_constant_s``); qd_max_deg_s: joint speed limits (deg/s; assumed 90).
+
+    Protections (docs/safety.md; none is reached in the thesis's runs):
+    force_limit_n: a measured force |f_p| above it (N) is a protective stop: the joints are
+    stopped at that tick and the run ends. sensor_max_bad_frames: a non-finite sensor frame is
+    replaced by the last good one; more than this many in a row is a fault (stop).
+    cond_slow, cond_stop: above the condition number ``cond_slow`` of the inverted Jacobian
+    blocks (J11 - S(r) J21 and J22 in open loop, J11 and J22 closed loop, the tool's J for
+    the coupled law) the command is scaled down linearly, to 0.1 at ``cond_stop``, where the
+    arm stops with a fault. The thesis's runs stay below 15 (q* has 2.5).
     """
 
     period_s: float = 0.007
@@ -195,9 +205,25 @@ class ArmSpec:
     joint_model: str = "ideal"
     joint_time_constant_s: float = 0.01
     qd_max_deg_s: tuple[float, ...] = (90.0,) * 6
+    force_limit_n: float = 150.0
+    sensor_max_bad_frames: int = 3
+    cond_slow: float = 100.0
+    cond_stop: float = 1000.0
 
     def __post_init__(self) -> None:
         _set(self, "period_s", _validate.positive("period_s", self.period_s))
+        _set(self, "force_limit_n", _validate.positive("force_limit_n", self.force_limit_n))
+        n_bad = self.sensor_max_bad_frames
+        if isinstance(n_bad, bool) or not isinstance(n_bad, int) or n_bad < 0:
+            raise ValueError(f"sensor_max_bad_frames: expected an integer >= 0, got {n_bad!r}")
+        lo = _validate.finite_scalar("cond_slow", self.cond_slow)
+        hi = _validate.finite_scalar("cond_stop", self.cond_stop)
+        if lo < 1.0:
+            raise ValueError(f"cond_slow: a condition number is >= 1, got {lo!r}")
+        if hi <= lo:
+            raise ValueError(f"cond_stop: must be > cond_slow ({lo}), got {hi!r}")
+        _set(self, "cond_slow", lo)
+        _set(self, "cond_stop", hi)
         _choice("law", self.law, ("decoupled", "coupled"))
         _choice("frame", self.frame, ("wrist", "world", "surface"))
         if self.law == "coupled" and self.orientation == "open_loop":
@@ -274,7 +300,11 @@ class VehicleSpec:
 
 @dataclass(frozen=True)
 class RovSpec:
-    """The emulated ROV, reduced model (3.12)-(3.14); defaults: table 6.1."""
+    """The emulated ROV, reduced model (3.12)-(3.14); defaults: table 6.1.
+
+    m: masses and inertia with added mass (kg, kg, kg m^2), each > 0. d_lin: linear damping,
+    each > 0 (D positive definite, 3.5b); d_quad: quadratic damping, each >= 0.
+    """
 
     m: tuple[float, float, float] = (215.0, 265.0, 80.0)
     d_lin: tuple[float, float, float] = (70.0, 100.0, 50.0)
@@ -282,7 +312,12 @@ class RovSpec:
 
     def __post_init__(self) -> None:
         for name in ("m", "d_lin", "d_quad"):
-            _set(self, name, _vec(name, getattr(self, name), 3))
+            v = _vec(name, getattr(self, name), 3)
+            if name != "d_quad" and any(x <= 0 for x in v):
+                raise ValueError(f"{name}: each entry must be > 0, got {getattr(self, name)!r}")
+            if any(x < 0 for x in v):
+                raise ValueError(f"{name}: each entry must be >= 0, got {getattr(self, name)!r}")
+            _set(self, name, v)
 
 
 @dataclass(frozen=True)
@@ -327,6 +362,8 @@ class SensorSpec:
         _set(self, "sample_rate_hz", _validate.positive("sample_rate_hz", self.sample_rate_hz))
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"seed: expected an integer >= 0, got {self.seed!r}")
+        if self.seed >= 2**63:
+            raise ValueError(f"seed: must be < 2**63, got {self.seed!r}")
 
 
 @dataclass(frozen=True)
@@ -349,10 +386,30 @@ class PushSpec:
 
 
 @dataclass(frozen=True)
+class StabilitySpec:
+    """Magnitudes past which the simulated state counts as diverged (checked every plant step).
+
+    max_speed: joint rates (rad/s) and vehicle velocities nu, eta_dot (m/s, rad/s).
+    max_force_n: contact, push and measured forces, and the vehicle's control tau (N, N m).
+    max_distance_m: vehicle and tool positions from the world origin (m). Far above anything a
+    sound run of the ZENOM reaches (0.1 m/s, 0.1 kN, 1 m), far below float overflow.
+    """
+
+    max_speed: float = 100.0
+    max_force_n: float = 1.0e5
+    max_distance_m: float = 1.0e3
+
+    def __post_init__(self) -> None:
+        for name in ("max_speed", "max_force_n", "max_distance_m"):
+            _set(self, name, _validate.positive(name, getattr(self, name)))
+
+
+@dataclass(frozen=True)
 class Scenario:
     """One run. duration_s > 0; plant_dt_s > 0 (default 1 ms) must divide both control
     periods into whole ticks. q0_deg: initial joints (deg), default q* (6.4); vehicle0: initial
-    (x m, y m, yaw deg) of D.1. tip_stiffness: K of the compliant tip (N/m, D.3)."""
+    (x m, y m, yaw deg) of D.1. tip_stiffness: K of the compliant tip (N/m, D.3).
+    stability: when the run counts as diverged (:class:`StabilitySpec`)."""
 
     name: str = "custom"
     description: str = ""
@@ -369,6 +426,7 @@ class Scenario:
     nomad: NomadSpec = field(default_factory=NomadSpec)
     sensor: SensorSpec = field(default_factory=SensorSpec)
     pushes: tuple[PushSpec, ...] = ()
+    stability: StabilitySpec = field(default_factory=StabilitySpec)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -383,6 +441,8 @@ class Scenario:
             ("vehicle.period_s", self.vehicle.period_s),
         ):
             ticks = period / dt
+            if not math.isfinite(ticks) or ticks > 1e9:
+                raise ValueError(f"plant_dt_s: {dt} s is too small for {name} ({period} s)")
             if abs(ticks - round(ticks)) > 1e-6 * ticks or round(ticks) < 1:
                 raise ValueError(f"{name}: {period} s is not a whole number of plant_dt_s ({dt} s)")
         _set(

@@ -82,6 +82,9 @@ SIGNALS: dict[str, tuple[str, str]] = {
     "dls_active": ("1", "1 when damped least squares replaced the inverse"),
     "joint_limited": ("1", "1 when a joint command was cut by a position or speed limit"),
     "sensor_saturated": ("1", "1 when a sensor axis was at its limit"),
+    "arm_cond": ("1", "condition number of the Jacobians the arm controller inverted"),
+    "speed_scale": ("1", "factor the arm command was slowed by near a singularity (0..1)"),
+    "wrench_held": ("1", "1 when the sensor frame was not finite and the last good one held"),
 }
 
 CONTRACT_COLUMNS: tuple[str, ...] = tuple(SIGNALS)[: list(SIGNALS).index("veh_force_y") + 1]
@@ -142,19 +145,30 @@ class Result:
         return int(np.argmin(np.abs(self.t - t)))
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """Write every signal, header row first, to ``path`` (written whole, then renamed)."""
+        """Write every signal, header row first, to ``path``.
+
+        Written whole to ``PATH.part``, flushed to disk, then renamed onto ``path``: a reader
+        never sees half a file, and a failure (or Ctrl-C) leaves no ``path`` and no ``.part``.
+        The rows of a stopped run are written as they are: whether the run is complete is
+        ``self.complete`` (and, for ``uvms run``, the folder's ``INCOMPLETE`` / manifest).
+        """
         path = Path(path)
         tmp = path.with_name(path.name + ".part")
-        with tmp.open("w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(self.names)
-            for row in self.data:
-                w.writerow([_fmt(v) for v in row])
-        tmp.replace(path)
+        try:
+            with tmp.open("w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(self.names)
+                for row in self.data:
+                    w.writerow([_fmt(v) for v in row])
+                f.flush()
+                os.fsync(f.fileno())
+            tmp.replace(path)
+        finally:
+            tmp.unlink(missing_ok=True)
         return path
 
 
 def _fmt(v: float) -> str:
-    if math.isnan(v):
-        return "nan"
+    if not math.isfinite(v):  # a diverged run's last rows: nan, inf, -inf
+        return str(float(v))
     return repr(float(v)) if v != int(v) or abs(v) > 1e15 else str(int(v))

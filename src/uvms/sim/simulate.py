@@ -20,7 +20,7 @@ from uvms.contact import CompliantTip, Cylinder, ForceSensorParams, Plane, Push
 from uvms.control.arm import ArmController, ArmInputs
 from uvms.control.vehicle import VehicleController, VehicleInputs
 from uvms.frames import Mounting, pose_in_world, zenom_mounting
-from uvms.scenarios.schema import Q_STAR_DEG, Scenario, SurfaceSpec
+from uvms.scenarios.schema import Q_STAR_DEG, Scenario, StabilitySpec, SurfaceSpec
 from uvms.sim.plant import Plant
 from uvms.sim.result import Log, Result
 from uvms.tasks import force_reference, task_from_spec
@@ -61,13 +61,25 @@ def simulate(
     progress: Callable[[float], None] | None = None,
     arm: Arm | None = None,
     mounting: Mounting | None = None,
+    engine: str = "auto",
 ) -> Result:
     """Run ``scenario`` and return its :class:`Result` (one row per arm tick).
 
+    engine: "python" (this loop, the readable reference), "compiled" (the same loop in numba,
+    :mod:`uvms.sim.compiled`; ValueError naming the option it lacks) or "auto" (compiled
+    whenever :func:`uvms.sim.compiled.unsupported_option` finds nothing, else python).
+
     progress: called with the fraction done (0..1) about every 1 % of the run.
-    arm, mounting: default the Zebra-Zero on the ZENOM (appendix D). A run whose state turns
-    non-finite stops there: the result is then marked ``complete=False`` with the reason.
+    arm, mounting: default the Zebra-Zero on the ZENOM (appendix D). The state is checked
+    after every plant step: a non-finite or absurd value (past ``scenario.stability``) stops
+    the run, ``stop_reason = "unstable at t = ... s: <the quantity>"``; a fault of the arm
+    controller (force limit, sensor, singularity, diverged law) stops it at that arm tick,
+    after logging it with u = 0. A stopped run's result is marked ``complete=False``.
     """
+    from uvms.sim.compiled import resolve_engine, simulate_compiled
+
+    if resolve_engine(engine, scenario, arm, mounting) == "compiled":
+        return simulate_compiled(scenario, progress, arm, mounting)  # type: ignore[arg-type]
     s = scenario
     arm = zebra_zero() if arm is None else arm
     mounting = zenom_mounting() if mounting is None else mounting
@@ -108,6 +120,7 @@ def simulate(
     limited_since_log = False
     stop_reason = ""
     every = max(1, n_ticks // 100)
+    bounds = _state_bounds(s.stability)
     wall0 = time.perf_counter()
     for k in range(n_ticks + 1):
         t = k * dt
@@ -133,12 +146,17 @@ def simulate(
             counts["joint_limited_ticks"] += limited
             counts["sensor_saturated_ticks"] += sat
             _log_row(log, t, st, ref, out, veh, f_d, veh_ctl, sat, limited)
-            if not np.all(np.isfinite(u)) or not np.all(np.isfinite(st.nomad.eta)):
-                stop_reason = f"the state became non-finite at t = {t:.3f} s"
+            if out.fault:  # latched by the controller, which commanded u = 0
+                kind, _, what = out.fault.partition(": ")
+                stop_reason = f"{kind} at t = {t:.3f} s: {what}"
                 break
         if k == n_ticks:
             break
         st = plant.step(st, u, veh.tau, (k + 1) * dt)
+        what = _diverged(st, veh.tau, bounds)
+        if what:
+            stop_reason = f"unstable at t = {(k + 1) * dt:.3f} s: {what}"
+            break
         if progress is not None and (k + 1) % every == 0:
             progress((k + 1) / n_ticks)
     meta = {
@@ -151,6 +169,49 @@ def simulate(
     }
     data = log.data[: log.n]
     return Result(s, data, log.names, meta, complete=not stop_reason, stop_reason=stop_reason)
+
+
+# the state checked every plant step: (what, unit, attribute of StabilitySpec or a bound)
+_CHECKED = (
+    ("joint angles q", "rad", 1e6),
+    ("joint rates q_dot", "rad/s", "max_speed"),
+    ("vehicle position (eta x, y)", "m", "max_distance_m"),
+    ("vehicle heading (eta yaw)", "rad", 1e6),
+    ("vehicle velocity eta_dot", "m/s, rad/s", "max_speed"),
+    ("emulated ROV velocity nu", "m/s, rad/s", "max_speed"),
+    ("tool position", "m", "max_distance_m"),
+    ("measured wrench", "N, N m", "max_force_n"),
+    ("contact wrench on the vehicle tau_E", "N, N m", "max_force_n"),
+    ("vehicle control tau", "N, N m", "max_force_n"),
+    ("contact force", "N", "max_force_n"),
+    ("push force", "N", "max_force_n"),
+)
+
+
+def _state_bounds(lim: StabilitySpec) -> tuple[float, ...]:
+    """The bound of each entry of :data:`_CHECKED`."""
+    return tuple(b if not isinstance(b, str) else getattr(lim, b) for _, _, b in _CHECKED)
+
+
+def _diverged(st, tau, bounds: tuple[float, ...]) -> str:
+    """Empty while every checked quantity is finite and within its bound, else which is not."""
+    eta = st.nomad.eta
+    force = np.zeros(3) if st.tip is None else st.tip.force_w
+    values = (
+        st.q, st.q_dot, eta[:2], eta[2:], st.nomad.eta_dot, st.nu, st.x_rigid_w,
+        st.reading.wrench, st.tau_E6, tau, force, st.push_w,
+    )  # fmt: skip
+    sizes = [np.size(v) for v in values]
+    if np.all(np.abs(np.concatenate(values)) <= np.repeat(bounds, sizes)):  # False for NaN
+        return ""
+    peaks = [float(np.max(np.abs(v))) for v in values]
+    for (what, unit, key), peak, bound in zip(_CHECKED, peaks, bounds, strict=True):
+        if not math.isfinite(peak):
+            return f"{what} is not finite ({peak})"
+        if peak > bound:
+            limit = f"stability.{key}" if isinstance(key, str) else "the bound"
+            return f"{what} reached {peak:.3g} {unit} > {limit} = {bound:g}"
+    return ""
 
 
 def _log_row(log, t, st, ref, out, veh, f_d, veh_ctl, sat, limited) -> None:
@@ -185,5 +246,8 @@ def _log_row(log, t, st, ref, out, veh, f_d, veh_ctl, sat, limited) -> None:
             "dls_active": float(out.dls),
             "joint_limited": float(limited),
             "sensor_saturated": float(sat),
+            "arm_cond": out.cond,
+            "speed_scale": out.speed_scale,
+            "wrench_held": float(out.wrench_held),
         }
     )

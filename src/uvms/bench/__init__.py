@@ -1,0 +1,1 @@
+"""Benchmarks (``uvms bench``): the engines and the kinematics, timed side by side."""

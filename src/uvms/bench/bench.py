@@ -1,0 +1,275 @@
+"""Benchmarks of the simulator's hot paths, side by side, with ratios (issue 5).
+
+Each figure is the median over repeats of a time per call (or per plant step), measured in
+the same process and run, so that the ratios compare like with like:
+
+- kinematics: the Zebra-Zero's tool pose, 6x6 tool Jacobian and manipulability |det J_p|, in
+  NumPy (:class:`uvms.arms.ZebraZero`), Pinocchio from Python (forwardKinematics +
+  computeFrameJacobian of the shipped URDF, no manipulability), the compiled kernel called
+  once from Python, and the compiled kernel inside a compiled loop;
+- one RK4 step of the 3-DOF ROV (3.8): NumPy (:func:`uvms.vehicles.rk4_step`) and compiled;
+- the closed loop per plant step (plant, both controllers, log amortised): the Python engine
+  on a short run, the compiled engine on the whole 25 s ``line-contact`` run (1 ms steps),
+  with its factor over real time;
+- the compiled engine's first call in fresh processes: whether numba's on-disk cache was
+  used (no compilation) and how long import plus first run took.
+
+Never run from the tests: speed is measured here, not asserted.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["run_benchmarks", "format_table", "write_json"]
+
+
+def _per_call(fn: Callable[[], object], number: int, repeat: int) -> float:
+    """Median over ``repeat`` of the time per call (s) of ``number`` calls of fn."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return statistics.median(times)
+
+
+def _kinematics(quick: bool) -> dict[str, float]:
+    import pinocchio as pin
+
+    from uvms.arms import zebra_zero
+    from uvms.arms.manipulability import manipulability
+    from uvms.arms.urdf import from_urdf, zebra_zero_urdf_path
+    from uvms.bench.kernels import kin_loop, kin_tool
+
+    arm = zebra_zero()
+    P = arm.params
+    rng = np.random.default_rng(5)
+    qs = rng.uniform(arm.q_min, arm.q_max, size=(1000, 6))
+    q = qs[0].copy()
+    number, repeat = (200, 5) if quick else (2000, 9)
+
+    def numpy_kin():
+        arm.fk(q)
+        arm.jacobian(q, point="tool")
+        manipulability(arm.position_jacobian(q))
+
+    urdf = from_urdf(zebra_zero_urdf_path(), "base_link", "tool_link", "wrist_link")
+    model = urdf.model
+    data = model.createData()
+    fid = urdf.tip_frame
+    J_pin = np.zeros((6, model.nv))
+    frame = pin.LOCAL_WORLD_ALIGNED
+
+    def pin_kin():
+        pin.forwardKinematics(model, data, q)
+        pin.computeFrameJacobian(model, data, q, fid, frame, J_pin)
+
+    T = np.zeros((4, 4))
+    J = np.zeros((6, 6))
+    kin_tool(q, P.L1, P.L2, P.L3, T, J)  # compile (or load from the cache)
+    kin_loop(qs, P.L1, P.L2, P.L3, T, J)
+    # the compiled Jacobian is the library's (a sanity check of what is timed)
+    kin_tool(q, P.L1, P.L2, P.L3, T, J)
+    if not np.allclose(J, arm.jacobian(q, point="tool"), atol=1e-12):
+        raise RuntimeError("the compiled tool Jacobian differs from ZebraZero.jacobian")
+
+    def loop_kin():
+        kin_loop(qs, P.L1, P.L2, P.L3, T, J)
+
+    return {
+        "kin_numpy_s": _per_call(numpy_kin, number // 4, repeat),
+        "kin_pinocchio_s": _per_call(pin_kin, number, repeat),
+        "kin_compiled_call_s": _per_call(
+            lambda: kin_tool(q, P.L1, P.L2, P.L3, T, J), number, repeat
+        ),
+        "kin_compiled_loop_s": _per_call(loop_kin, 20, repeat) / qs.shape[0],
+    }
+
+
+def _rov(quick: bool) -> dict[str, float]:
+    from uvms.bench.kernels import rov_loop, rov_params_array
+    from uvms.vehicles import Rov3Params, rk4_step, rov3
+
+    p = Rov3Params()
+    tau = np.array([20.0, -10.0, 3.0])
+    nu = np.array([0.1, 0.05, 0.02])
+    dt = 0.001
+    number, repeat = (200, 5) if quick else (2000, 9)
+    fp = rov_params_array(p.m, p.d_lin, p.d_quad)
+    nu_t, tau_t = tuple(nu), tuple(tau)
+    n = 100_000
+    rov_loop(fp, nu_t, tau_t, dt, 10)
+    got = np.array(rov_loop(fp, nu_t, tau_t, dt, 1))
+    want = rk4_step(lambda x: rov3.nu_dot(p, x, tau), nu, dt)
+    if not np.allclose(got, want, rtol=0, atol=1e-15):
+        raise RuntimeError("the compiled RK4 step differs from vehicles.rk4_step")
+    return {
+        "rov_numpy_s": _per_call(
+            lambda: rk4_step(lambda x: rov3.nu_dot(p, x, tau), nu, dt), number, repeat
+        ),  # fmt: skip
+        "rov_compiled_loop_s": _per_call(lambda: rov_loop(fp, nu_t, tau_t, dt, n), 1, repeat) / n,
+    }
+
+
+def _closed_loop(quick: bool) -> dict[str, Any]:
+    from uvms.scenarios import load_scenario
+    from uvms.sim import simulate
+
+    full = load_scenario("line-contact")
+    short = dataclasses.replace(full, duration_s=0.5 if quick else 2.0)
+    ticks_short = round(short.duration_s / short.plant_dt_s)
+    ticks_full = round(full.duration_s / full.plant_dt_s)
+    t0 = time.perf_counter()
+    simulate(short, engine="compiled")  # compile or load the kernels, outside the timing
+    first_call_s = time.perf_counter() - t0
+    py = []
+    for _ in range(1 if quick else 3):
+        t0 = time.perf_counter()
+        simulate(short, engine="python")
+        py.append((time.perf_counter() - t0) / ticks_short)
+    comp_short, comp_full = [], []
+    for _ in range(5 if quick else 15):
+        t0 = time.perf_counter()
+        simulate(short, engine="compiled")
+        comp_short.append((time.perf_counter() - t0) / ticks_short)
+        t0 = time.perf_counter()
+        r = simulate(full, engine="compiled")
+        comp_full.append(time.perf_counter() - t0)
+    kernel_full = r.meta["wall_time_s"]
+    full_s = statistics.median(comp_full)
+    return {
+        "step_python_s": statistics.median(py),
+        "step_compiled_short_s": statistics.median(comp_short),
+        "step_compiled_s": full_s / ticks_full,
+        "run_compiled_25s_s": full_s,
+        "run_compiled_25s_kernel_s": kernel_full,
+        "realtime_factor": full.duration_s / full_s,
+        "first_call_in_process_s": first_call_s,
+        "python_short_duration_s": short.duration_s,
+    }
+
+
+_FRESH = (
+    "import time; t0 = time.perf_counter(); "
+    "from uvms.scenarios import load_scenario; from uvms.sim import simulate; "
+    "from uvms.sim.compiled.loop import run_ticks; "
+    "r = simulate(load_scenario('line-contact'), engine='compiled'); "
+    "import json; print(json.dumps({'s': time.perf_counter() - t0, "
+    "'hits': sum(run_ticks.stats.cache_hits.values()), "
+    "'misses': sum(run_ticks.stats.cache_misses.values())}))"
+)
+
+
+def _fresh_processes() -> list[dict[str, Any]]:
+    """Two fresh interpreters, one after the other: import + first full run, cache use."""
+    out = []
+    for _ in range(2):
+        p = subprocess.run(
+            [sys.executable, "-c", _FRESH], capture_output=True, text=True, check=True
+        )
+        out.append(json.loads(p.stdout.strip().splitlines()[-1]))
+    return out
+
+
+def run_benchmarks(quick: bool = False, fresh: bool = True) -> dict[str, Any]:
+    """Every figure (seconds) and the ratios; ``quick`` for fewer repeats, shorter runs."""
+    res: dict[str, Any] = {
+        "machine": {
+            "python": platform.python_version(),
+            "processor": platform.processor() or platform.machine(),
+            "cpus": os.cpu_count(),
+        },
+        "quick": quick,
+    }
+    res.update(_kinematics(quick))
+    res.update(_rov(quick))
+    res.update(_closed_loop(quick))
+    if fresh:
+        res["fresh_processes"] = _fresh_processes()
+    pin_s, step_c = res["kin_pinocchio_s"], res["step_compiled_s"]
+    res["ratios"] = {
+        "kin_numpy_over_compiled_loop": res["kin_numpy_s"] / res["kin_compiled_loop_s"],
+        "kin_pinocchio_over_compiled_loop": pin_s / res["kin_compiled_loop_s"],
+        "kin_numpy_over_pinocchio": res["kin_numpy_s"] / pin_s,
+        "rov_numpy_over_compiled": res["rov_numpy_s"] / res["rov_compiled_loop_s"],
+        "step_python_over_compiled": res["step_python_s"] / step_c,
+        "step_compiled_over_pinocchio_call": step_c / pin_s,
+    }
+    res["targets"] = {
+        "step_at_most_1us": step_c <= 1e-6,
+        "step_not_slower_than_pinocchio_call": step_c <= pin_s,
+        "realtime_factor_at_least_1000": res["realtime_factor"] >= 1000.0,
+        "second_process_does_not_compile": bool(
+            fresh
+            and res["fresh_processes"][1]["misses"] == 0
+            and res["fresh_processes"][1]["hits"] > 0
+        ),  # fmt: skip
+    }
+    return res
+
+
+def _us(x: float) -> str:
+    return f"{x * 1e6:10.3f}"
+
+
+def format_table(r: dict[str, Any]) -> str:
+    """The benchmark table (plain text): per-call medians in microseconds with their ratios."""
+    pin_s, py_s = r["kin_pinocchio_s"], r["step_python_s"]
+    rows = [
+        ("kinematics: NumPy (ZebraZero)", r["kin_numpy_s"], None),
+        ("kinematics: Pinocchio from Python", pin_s, None),
+        ("kinematics: compiled, one call from Python", r["kin_compiled_call_s"], None),
+        ("kinematics: compiled, inside a compiled loop", r["kin_compiled_loop_s"], None),
+        ("ROV RK4 step: NumPy", r["rov_numpy_s"], None),
+        ("ROV RK4 step: compiled loop", r["rov_compiled_loop_s"], None),
+        (f"plant step, Python engine ({r['python_short_duration_s']:g} s run)", py_s, py_s),
+        ("plant step, compiled engine (25 s line-contact)", r["step_compiled_s"], py_s),
+    ]
+    lines = [
+        f"{'what (median per call)':<52}{'us':>10}{'x Pinocchio':>13}{'Python/this':>13}",
+        "-" * 88,
+    ]
+    for name, v, ref in rows:
+        vs_py = f"{ref / v:13.1f}" if ref else f"{'':>13}"
+        lines.append(f"{name:<52}{_us(v)}{v / pin_s:13.3f}{vs_py}")
+    lines.append("-" * 88)
+    lines.append(
+        f"25 s line-contact on the compiled engine: {r['run_compiled_25s_s'] * 1e3:.1f} ms "
+        f"= {r['realtime_factor']:.0f}x faster than real time"
+    )
+    lines.append(f"ROV step NumPy / compiled: {r['ratios']['rov_numpy_over_compiled']:.0f}x")
+    lines.append(
+        f"first compiled run in this process (compile or cache load): "
+        f"{r['first_call_in_process_s']:.2f} s"
+    )
+    for i, f in enumerate(r.get("fresh_processes", ())):
+        lines.append(
+            f"fresh process {i + 1}: import + first 25 s run {f['s']:.2f} s, "
+            f"cache hits {f['hits']}, compilations {f['misses']}"
+        )
+    for k, ok in r["targets"].items():
+        lines.append(f"target {k}: {'met' if ok else 'NOT met'}")
+    return "\n".join(lines)
+
+
+def write_json(r: dict[str, Any], path: str | os.PathLike[str]) -> Path:
+    """Write the figures as JSON (written whole, then renamed)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(json.dumps(r, indent=2, sort_keys=True) + "\n")
+    tmp.replace(path)
+    return path

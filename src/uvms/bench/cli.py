@@ -1,0 +1,32 @@
+"""``uvms bench [--out FILE.json] [--quick]``: run the benchmarks, print the table."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["add_commands"]
+
+
+def add_commands(sub: argparse._SubParsersAction, set_help: str) -> None:
+    """Add the ``bench`` command to the ``uvms`` parser (set_help: unused, no --set here)."""
+    p = sub.add_parser("bench", help="time the engines and kinematics against Pinocchio")
+    p.add_argument("--out", metavar="FILE.json", help="also write the figures as JSON")
+    p.add_argument("--quick", action="store_true", help="fewer repeats and shorter runs")
+    p.add_argument(
+        "--no-fresh", action="store_true", help="skip the two fresh-process (cache) runs"
+    )
+    p.set_defaults(func=_bench)
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from uvms.bench.bench import format_table, run_benchmarks, write_json
+
+    if args.out is not None and not args.out.endswith(".json"):
+        print(f"uvms: error: --out: expected a .json file, got {args.out!r}", file=sys.stderr)
+        return 2
+    r = run_benchmarks(quick=args.quick, fresh=not args.no_fresh)
+    print(format_table(r))
+    if args.out is not None:
+        print(f"wrote {write_json(r, args.out)}")
+    return 0

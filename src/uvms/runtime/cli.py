@@ -1,0 +1,78 @@
+"""The runtime's commands: ``uvms node NAME --config FILE`` and ``uvms up SCENARIO --out DIR``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+__all__ = ["add_commands"]
+
+
+def _node(args: argparse.Namespace) -> int:
+    from uvms.cli import UsageError
+    from uvms.runtime.config import load_config
+    from uvms.runtime.runner import make_node, run_node  # noqa: F401
+
+    try:
+        cfg = load_config(args.config)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    try:
+        return run_node(args.name, cfg)
+    except ValueError as exc:
+        raise UsageError(f"{args.config}: {exc}") from None
+
+
+def _up(args: argparse.Namespace) -> int:
+    from uvms.cli import UsageError, _load
+    from uvms.runtime.supervisor import run_up
+
+    scenario = _load(args.scenario, args.set)
+    how = " ".join(["uvms up", args.scenario, "--transport", args.transport]
+                   + [f"--set {a}" for a in args.set])  # fmt: skip
+    settings = {"command_delay_ticks": args.delay_ticks} if args.delay_ticks is not None else {}
+    try:
+        up = run_up(scenario, Path(args.out), args.transport, how, settings)
+    except ValueError as exc:
+        raise UsageError(f"{args.scenario}: {exc}") from None
+    r = up.result
+    print(f"{scenario.name}: {len(r.data)} rows over {args.transport}")
+    for node, d in up.timing.items():
+        if d.get("period_mean_s") is None:
+            print(f"  {node:8s} pid {d['pid']}: no timing (exit {d.get('exit')})")
+            continue
+        print(f"  {node:8s} pid {d['pid']}: period {d['period_mean_s'] * 1e3:.3f} ms, jitter "
+              f"p50 {d['jitter_p50_s'] * 1e3:.3f} ms p99 {d['jitter_p99_s'] * 1e3:.3f} ms, "
+              f"overruns {d['overruns']}")  # fmt: skip
+    active = [e for e in up.faults if e["active"]]
+    print(f"  faults: {len(active)} raised ({', '.join(sorted({e['code'] for e in active}))})"
+          if active else "  faults: none")  # fmt: skip
+    for name in ("signals.csv", "timing.json", "faults.jsonl"):
+        print(f"wrote {Path(args.out) / name}")
+    if not r.complete:
+        print(f"uvms: {scenario.name} {r.stop_reason}", file=sys.stderr)
+        return 1
+    bad = {n: c for n, c in up.exits.items() if c != 0}
+    if bad:
+        print(f"uvms: node exits {bad}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def add_commands(sub, set_help: str) -> None:
+    """Add ``node`` and ``up`` to the subparsers ``sub`` of uvms's command line."""
+    p = sub.add_parser("node", help="run one runtime node (plant, arm or vehicle)")
+    p.add_argument("name", choices=("plant", "arm", "vehicle"), help="which node")
+    p.add_argument("--config", required=True, help="the runtime TOML file (see docs/runtime.md)")
+    p.set_defaults(func=_node)
+
+    p = sub.add_parser("up", help="run a scenario as three networked processes in real time")
+    p.add_argument("scenario", help="a built-in scenario or a .toml file")
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--transport", choices=("zenoh", "udp"), default="zenoh",
+                   help="zenoh (peer mode, default) or udp")  # fmt: skip
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
+    p.add_argument("--delay-ticks", type=int, default=None,
+                   help="plant ticks from a state to the use of its command (default 4)")
+    p.set_defaults(func=_up)

@@ -1,0 +1,121 @@
+"""The runtime's configuration: a TOML file that every node of a run reads.
+
+::
+
+    [runtime]
+    scenario = "scenario.toml"     # the resolved scenario, relative to this file
+    out = "nodes"                  # each node writes out/NAME/
+    transport = "zenoh"            # or "udp"
+    command_delay_ticks = 4        # plant ticks from a state to the use of its command
+    [runtime.endpoints]            # host:port each node listens on
+    plant = "127.0.0.1:7447"
+    arm = "127.0.0.1:7448"
+    vehicle = "127.0.0.1:7449"
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+__all__ = ["RuntimeConfig", "load_config", "config_to_toml", "NODES"]
+
+NODES = ("plant", "arm", "vehicle")
+
+
+def _endpoint(name: str, value: object) -> tuple[str, int]:
+    if isinstance(value, str) and value.count(":") == 1:
+        host, port = value.split(":")
+        if port.isdigit() and 0 < int(port) < 65536 and host:
+            return host, int(port)
+    raise ValueError(f"runtime.endpoints.{name}: expected 'host:port', got {value!r}")
+
+
+@dataclass(frozen=True)
+class RuntimeConfig:
+    """What the nodes share (times in s, counts in periods of the arm unless named).
+
+    scenario, out: paths. transport: "zenoh" or "udp". endpoints: node -> (host, port).
+    command_delay_ticks: a command computed from the state of tick k is used from tick
+    k + this (the latency budget; later commands are used on arrival).
+    hold_periods, latch_periods: arm-command watchdog (hold up to 3, ramp from the 4th,
+    latch from the 20th). ramp_periods: length of the ramp to zero. peer_periods: silence
+    after which a peer is lost. force_stale_periods, force_recover_periods: force-sample
+    checks. wait_peers_s: how long a node waits for the others at start. max_lag_s: the
+    plant re-phases when it falls further behind than this. wake_s: the plant's sleep.
+    """
+
+    scenario: str
+    out: str = "nodes"
+    transport: str = "zenoh"
+    endpoints: dict = field(default_factory=dict)
+    command_delay_ticks: int = 4
+    hold_periods: int = 3
+    latch_periods: int = 20
+    ramp_periods: int = 3
+    peer_periods: int = 3
+    force_stale_periods: int = 3
+    force_recover_periods: int = 3
+    wait_peers_s: float = 60.0
+    max_lag_s: float = 0.05
+    wake_s: float = 0.001
+
+    def __post_init__(self) -> None:
+        if self.transport not in ("zenoh", "udp"):
+            raise ValueError(f"runtime.transport: expected 'zenoh' or 'udp', got "
+                             f"{self.transport!r}")  # fmt: skip
+        eps = {k: _endpoint(k, v) if isinstance(v, str) else _endpoint(k, f"{v[0]}:{v[1]}")
+               for k, v in self.endpoints.items()}  # fmt: skip
+        for n in NODES:
+            if n not in eps:
+                raise ValueError(f"runtime.endpoints.{n}: missing")
+        object.__setattr__(self, "endpoints", eps)
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.type == "int" and (not isinstance(v, int) or v < 0):
+                raise ValueError(f"runtime.{f.name}: expected an integer >= 0, got {v!r}")
+            if f.type == "float" and (not isinstance(v, int | float) or not v > 0):
+                raise ValueError(f"runtime.{f.name}: expected a number > 0, got {v!r}")
+        if self.latch_periods <= self.hold_periods:
+            raise ValueError("runtime.latch_periods: must exceed hold_periods")
+
+
+def load_config(path: str | Path) -> RuntimeConfig:
+    """Read a runtime TOML file; relative paths in it are taken from its directory."""
+    path = Path(path)
+    try:
+        d = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    rt = d.get("runtime")
+    if not isinstance(rt, dict):
+        raise ValueError(f"{path}: no [runtime] table")
+    known = {f.name for f in fields(RuntimeConfig)}
+    for k in rt:
+        if k not in known:
+            raise ValueError(f"{path}: runtime.{k}: unknown key")
+    if "scenario" not in rt:
+        raise ValueError(f"{path}: runtime.scenario: missing")
+    rt = dict(rt)
+    for k in ("scenario", "out"):
+        if k in rt:
+            p = Path(rt[k])
+            rt[k] = str(p if p.is_absolute() else path.parent / p)
+    try:
+        return RuntimeConfig(**rt)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"{path}: {exc}") from None
+
+
+def config_to_toml(c: RuntimeConfig) -> str:
+    """The TOML text of ``c`` (paths as given)."""
+    lines = ["[runtime]"]
+    for f in fields(c):
+        v = getattr(c, f.name)
+        if f.name == "endpoints":
+            continue
+        lines.append(f"{f.name} = {v!r}" if not isinstance(v, str) else f'{f.name} = "{v}"')
+    lines.append("\n[runtime.endpoints]")
+    lines += [f'{n} = "{h}:{p}"' for n, (h, p) in c.endpoints.items()]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,313 @@
+"""Messages between the runtime's nodes: ROS-shaped, versioned, compact binary.
+
+Every datagram is ``header | payload | crc32``, little endian:
+
+====== ======= ===========================================================================
+offset size    field
+====== ======= ===========================================================================
+0      2       magic ``b"UV"``
+2      1       version (:data:`VERSION`)
+3      1       message type (:class:`MsgType`)
+4      1       sender node id (:data:`NODE_IDS`)
+5      1       reserved, 0
+6      2       payload length (bytes)
+8      4       session: random per node start (a restarted node starts a new sequence)
+12     4       sequence number, +1 per message of this type from this sender
+16     8       stamp: the sender's ``time.monotonic_ns()`` when it sent
+24     8       tick: the plant tick (of ``plant_dt_s``) the content belongs to
+32     n       payload (below)
+32+n   4       CRC-32 of bytes 0 .. 32+n
+====== ======= ===========================================================================
+
+:class:`Decoder` drops (and counts by reason) anything oversized, truncated, malformed (bad
+magic, CRC, length, type, non-finite command), of another version, or out of order (a
+sequence number not above the last one seen from that sender, type and session).
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+import zlib
+from dataclasses import dataclass, field
+from enum import IntEnum
+
+import numpy as np
+
+__all__ = [
+    "VERSION", "MAX_DATAGRAM", "NODE_IDS", "NODE_NAMES", "MsgType", "Header", "JointState",
+    "WrenchStamped", "Odometry", "JointVelocityCommand", "BodyVelocityCommand", "Heartbeat",
+    "Fault", "FaultReset", "Message", "Encoder", "Decoder", "DROP_REASONS",
+]  # fmt: skip
+
+VERSION = 1
+MAX_DATAGRAM = 512
+NODE_IDS = {"plant": 1, "arm": 2, "vehicle": 3, "tool": 4}
+NODE_NAMES = {v: k for k, v in NODE_IDS.items()}
+_HEADER = struct.Struct("<2sBBBxHIIqq")
+_CRC = struct.Struct("<I")
+_MAGIC = b"UV"
+DROP_REASONS = ("oversized", "truncated", "malformed", "wrong_version", "out_of_order")
+
+
+class MsgType(IntEnum):
+    JOINT_STATE = 1
+    WRENCH = 2
+    ODOMETRY = 3
+    ARM_CMD = 4
+    VEHICLE_CMD = 5
+    HEARTBEAT = 6
+    FAULT = 7
+    FAULT_RESET = 8
+
+
+@dataclass(frozen=True)
+class Header:
+    """type, sender node id, session, seq, stamp_ns (sender's monotonic clock), tick."""
+
+    type: MsgType
+    node: int
+    session: int
+    seq: int
+    stamp_ns: int
+    tick: int
+
+
+@dataclass(frozen=True)
+class JointState:
+    """sensor_msgs/JointState: position (n,) rad, velocity (n,) rad/s; limited: a joint sat
+    at a limit since the last message."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    limited: bool = False
+    TYPE = MsgType.JOINT_STATE
+
+    def payload(self) -> bytes:
+        n = len(self.position)
+        return struct.pack(f"<BB{2 * n}d", n, int(self.limited), *self.position, *self.velocity)
+
+    @classmethod
+    def parse(cls, b: bytes) -> JointState:
+        n = b[0]
+        if len(b) != 2 + 16 * n or b[1] > 1:
+            raise ValueError("JointState: bad length")
+        v = np.array(struct.unpack_from(f"<{2 * n}d", b, 2))
+        return cls(v[:n], v[n:], bool(b[1]))
+
+
+@dataclass(frozen=True)
+class WrenchStamped:
+    """geometry_msgs/WrenchStamped in the wrist frame p: force (3,) N, torque (3,) N m about
+    the wrist centre. saturated: bit i set when axis i (f then m) sat at its limit."""
+
+    force: np.ndarray
+    torque: np.ndarray
+    saturated: int = 0
+    TYPE = MsgType.WRENCH
+    _S = struct.Struct("<6dB")
+
+    def payload(self) -> bytes:
+        return self._S.pack(*self.force, *self.torque, self.saturated)
+
+    @classmethod
+    def parse(cls, b: bytes) -> WrenchStamped:
+        v = cls._S.unpack(b)
+        return cls(np.array(v[:3]), np.array(v[3:6]), v[6])
+
+    @property
+    def wrench(self) -> np.ndarray:
+        """(6,) [f; m]."""
+        return np.concatenate((self.force, self.torque))
+
+
+@dataclass(frozen=True)
+class Odometry:
+    """nav_msgs/Odometry, planar: pose eta = (x, y, phi) of D.1 (m, m, rad) and its world
+    velocity eta_dot (m/s, m/s, rad/s)."""
+
+    eta: np.ndarray
+    eta_dot: np.ndarray
+    TYPE = MsgType.ODOMETRY
+    _S = struct.Struct("<6d")
+
+    def payload(self) -> bytes:
+        return self._S.pack(*self.eta, *self.eta_dot)
+
+    @classmethod
+    def parse(cls, b: bytes) -> Odometry:
+        v = np.array(cls._S.unpack(b))
+        return cls(v[:3], v[3:])
+
+
+@dataclass(frozen=True)
+class JointVelocityCommand:
+    """Joint velocity command u (n,) rad/s, computed from the state of the header's tick."""
+
+    velocity: np.ndarray
+    TYPE = MsgType.ARM_CMD
+
+    def payload(self) -> bytes:
+        n = len(self.velocity)
+        return struct.pack(f"<B{n}d", n, *self.velocity)
+
+    @classmethod
+    def parse(cls, b: bytes) -> JointVelocityCommand:
+        n = b[0]
+        if len(b) != 1 + 8 * n:
+            raise ValueError("JointVelocityCommand: bad length")
+        v = np.array(struct.unpack_from(f"<{n}d", b, 1))
+        if not np.all(np.isfinite(v)):
+            raise ValueError("JointVelocityCommand: non-finite")
+        return cls(v)
+
+
+@dataclass(frozen=True)
+class BodyVelocityCommand:
+    """geometry_msgs/Twist, planar: body velocity nu = (u, v, r) in frame v (m/s, m/s, rad/s)
+    of the emulated ROV, for the Nomad (fig. 3.5)."""
+
+    nu: np.ndarray
+    TYPE = MsgType.VEHICLE_CMD
+    _S = struct.Struct("<3d")
+
+    def payload(self) -> bytes:
+        return self._S.pack(*self.nu)
+
+    @classmethod
+    def parse(cls, b: bytes) -> BodyVelocityCommand:
+        v = np.array(cls._S.unpack(b))
+        if not np.all(np.isfinite(v)):
+            raise ValueError("BodyVelocityCommand: non-finite")
+        return cls(v)
+
+
+@dataclass(frozen=True)
+class Heartbeat:
+    """state: 0 waiting for peers, 1 running, 2 finished, 3 stopping (signal or error)."""
+
+    state: int
+    TYPE = MsgType.HEARTBEAT
+    WAITING, RUNNING, FINISHED, STOPPING = 0, 1, 2, 3
+
+    def payload(self) -> bytes:
+        return bytes([self.state])
+
+    @classmethod
+    def parse(cls, b: bytes) -> Heartbeat:
+        if len(b) != 1 or b[0] > 3:
+            raise ValueError("Heartbeat: bad payload")
+        return cls(b[0])
+
+
+@dataclass(frozen=True)
+class Fault:
+    """A fault raised (active) or cleared: code (e.g. ``ARM_CMD_TIMEOUT``) and a short text."""
+
+    code: str
+    active: bool
+    text: str = ""
+    TYPE = MsgType.FAULT
+
+    def payload(self) -> bytes:
+        c, t = self.code.encode()[:40], self.text.encode()[:300]
+        return bytes([int(self.active), len(c)]) + c + struct.pack("<H", len(t)) + t
+
+    @classmethod
+    def parse(cls, b: bytes) -> Fault:
+        nc = b[1]
+        (nt,) = struct.unpack_from("<H", b, 2 + nc)
+        if len(b) != 4 + nc + nt or b[0] > 1:
+            raise ValueError("Fault: bad length")
+        return cls(b[2 : 2 + nc].decode(), bool(b[0]), b[4 + nc :].decode())
+
+
+@dataclass(frozen=True)
+class FaultReset:
+    """Clear latched faults: code to clear, or "" for all."""
+
+    code: str = ""
+    TYPE = MsgType.FAULT_RESET
+
+    def payload(self) -> bytes:
+        return self.code.encode()[:40]
+
+    @classmethod
+    def parse(cls, b: bytes) -> FaultReset:
+        return cls(b.decode())
+
+
+Message = (
+    JointState | WrenchStamped | Odometry | JointVelocityCommand | BodyVelocityCommand
+    | Heartbeat | Fault | FaultReset
+)  # fmt: skip
+_CLASSES = {c.TYPE: c for c in (JointState, WrenchStamped, Odometry, JointVelocityCommand,
+                                 BodyVelocityCommand, Heartbeat, Fault, FaultReset)}  # fmt: skip
+
+
+@dataclass
+class Encoder:
+    """Frames messages from one node: numbers each type's messages from 1 in a new session."""
+
+    node: str
+    session: int = field(default_factory=lambda: int.from_bytes(os.urandom(4), "little"))
+    seq: dict = field(default_factory=dict)
+
+    def encode(self, msg: Message, tick: int, stamp_ns: int) -> bytes:
+        t = msg.TYPE
+        self.seq[t] = seq = (self.seq.get(t, 0) + 1) & 0xFFFFFFFF
+        body = msg.payload()
+        head = _HEADER.pack(
+            _MAGIC, VERSION, int(t), NODE_IDS[self.node], len(body), self.session, seq,
+            stamp_ns, tick,
+        )  # fmt: skip
+        data = head + body
+        return data + _CRC.pack(zlib.crc32(data))
+
+
+class Decoder:
+    """Checks and parses datagrams; ``drops[reason]`` counts what was refused."""
+
+    def __init__(self) -> None:
+        self.drops = dict.fromkeys(DROP_REASONS, 0)
+        self.accepted = 0
+        self._last: dict[tuple[int, int], tuple[int, int]] = {}
+
+    def decode(self, data: bytes) -> tuple[Header, Message] | None:
+        """(header, message), or None when the datagram is dropped (and counted)."""
+        reason, out = self._check(data)
+        if reason:
+            self.drops[reason] += 1
+            return None
+        self.accepted += 1
+        return out
+
+    def _check(self, data: bytes):
+        if len(data) > MAX_DATAGRAM:
+            return "oversized", None
+        if len(data) < _HEADER.size + _CRC.size:
+            return "truncated", None
+        magic, version, typ, node, n, session, seq, stamp, tick = _HEADER.unpack_from(data)
+        if magic != _MAGIC:
+            return "malformed", None
+        if version != VERSION:
+            return "wrong_version", None
+        end = _HEADER.size + n
+        if len(data) < end + _CRC.size:
+            return "truncated", None
+        if len(data) > end + _CRC.size:
+            return "malformed", None
+        if _CRC.unpack_from(data, end)[0] != zlib.crc32(data[:end]):
+            return "malformed", None
+        if typ not in _CLASSES or node not in NODE_NAMES:
+            return "malformed", None
+        try:
+            msg = _CLASSES[typ].parse(data[_HEADER.size : end])
+        except (ValueError, struct.error, IndexError, UnicodeDecodeError):
+            return "malformed", None
+        key = (node, typ)
+        last = self._last.get(key)
+        if last is not None and last[0] == session and seq <= last[1]:
+            return "out_of_order", None
+        self._last[key] = (session, seq)
+        return None, (Header(MsgType(typ), node, session, seq, stamp, tick), msg)

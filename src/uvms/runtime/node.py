@@ -1,0 +1,175 @@
+"""What every node does: framing, receiving, peers' liveness, heartbeats, faults, timing.
+
+A node hears a peer through any valid message from it; a peer silent for ``peer_periods``
+arm periods (the runtime's communication period, 7 ms in the thesis) is lost
+(``PEER_LOST_<NAME>``), and cleared when it is heard again. A peer that announced its end
+(heartbeat FINISHED or STOPPING) is not reported lost.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from uvms.runtime.clock import LoopStats, MonotonicClock
+from uvms.runtime.config import RuntimeConfig
+from uvms.runtime.faults import FaultLog
+from uvms.runtime.messages import (
+    NODE_NAMES,
+    Decoder,
+    Encoder,
+    Fault,
+    FaultReset,
+    Heartbeat,
+    MsgType,
+)
+from uvms.runtime.setup import RunSetup
+
+__all__ = ["Node"]
+
+_TOPIC = {MsgType.JOINT_STATE: "joint_state", MsgType.WRENCH: "wrench", MsgType.ODOMETRY: "odom",
+          MsgType.ARM_CMD: "arm_cmd", MsgType.VEHICLE_CMD: "vehicle_cmd",
+          MsgType.HEARTBEAT: "heartbeat", MsgType.FAULT: "fault",
+          MsgType.FAULT_RESET: "reset"}  # fmt: skip
+
+
+class Node:
+    """Base of the three nodes. ``out_dir`` None: nothing written (tests)."""
+
+    name = ""
+    peers: tuple[str, ...] = ()
+
+    def __init__(self, cfg: RuntimeConfig, setup: RunSetup, transport, clock=None,
+                 out_dir: Path | None = None) -> None:  # fmt: skip
+        self.cfg, self.setup, self.tr = cfg, setup, transport
+        self.clock = clock or MonotonicClock()
+        self.out_dir = out_dir
+        if out_dir is not None:
+            out_dir.mkdir(parents=True, exist_ok=True)
+        self.enc, self.dec = Encoder(self.name), Decoder()
+        self.dt_ns = round(setup.dt * 1e9)
+        self.T_ns = setup.n_arm * self.dt_ns  # the communication period
+        self.faults = FaultLog(
+            None if out_dir is None else out_dir / "faults.jsonl", self.name, self._send_fault
+        )
+        self.last_heard: dict[str, int | None] = dict.fromkeys(self.peers)
+        self.peer_state: dict[str, int | None] = dict.fromkeys(self.peers)
+        self.tick = 0  # the plant tick of the newest state this node has
+        self.stop = False  # set by a signal handler
+        self.watch_from_ns: int | None = None  # peers watched from here (after the start)
+        self.hb_next_ns: int | None = None
+        self.hb_state = Heartbeat.WAITING
+        self.stats = LoopStats(setup.n_arm * setup.dt)
+
+    # -- messages ---------------------------------------------------------------------------
+    @property
+    def t_s(self) -> float:
+        return self.tick * self.setup.dt
+
+    def send(self, msg, tick: int | None = None) -> None:
+        tick = self.tick if tick is None else tick
+        self.tr.send(_TOPIC[msg.TYPE], self.enc.encode(msg, tick, self.clock.now_ns()))
+
+    def _send_fault(self, code: str, active: bool, text: str) -> None:
+        self.send(Fault(code, active, text))
+
+    def poll(self, timeout_s: float = 0.0) -> None:
+        """Receive everything waiting (the first up to timeout_s) and hand it to on_message."""
+        data = self.tr.recv(timeout_s)
+        while data is not None:
+            got = self.dec.decode(data)
+            if got is not None:
+                self._dispatch(*got)
+            data = self.tr.recv(0.0)
+
+    def _dispatch(self, h, msg) -> None:
+        peer = NODE_NAMES[h.node]
+        now = self.clock.now_ns()
+        if peer in self.last_heard:
+            self.last_heard[peer] = now
+            code = f"PEER_LOST_{peer.upper()}"
+            if code in self.faults.active:
+                self.faults.clear(code, f"{peer} heard again", self.t_s, now)
+        if h.type == MsgType.HEARTBEAT:
+            if peer in self.peer_state:
+                self.peer_state[peer] = msg.state
+        elif h.type == MsgType.FAULT_RESET:
+            self.on_reset(msg)
+        elif h.type != MsgType.FAULT:
+            self.on_message(h, msg)
+
+    def on_message(self, h, msg) -> None:
+        """A state or command message (subclasses)."""
+
+    def on_reset(self, msg: FaultReset) -> None:
+        """An explicit fault reset (subclasses that latch)."""
+
+    # -- liveness ---------------------------------------------------------------------------
+    def check_peers(self, now_ns: int) -> None:
+        if self.watch_from_ns is None:
+            return
+        limit = self.cfg.peer_periods * self.T_ns
+        for p in self.peers:
+            if self.peer_state[p] in (Heartbeat.FINISHED, Heartbeat.STOPPING):
+                continue
+            last = self.last_heard[p]
+            silence = now_ns - max(last or 0, self.watch_from_ns)
+            if silence > limit:
+                self.faults.raise_(
+                    f"PEER_LOST_{p.upper()}",
+                    f"{p} silent for {silence * 1e-6:.1f} ms (limit {limit * 1e-6:.1f} ms); "
+                    f"what follows runs without it",
+                    self.t_s, now_ns,
+                )  # fmt: skip
+
+    def heartbeat(self, now_ns: int) -> None:
+        """Send a heartbeat every communication period, on absolute deadlines."""
+        if self.hb_next_ns is None:
+            self.hb_next_ns = now_ns
+        if now_ns >= self.hb_next_ns:
+            self.send(Heartbeat(self.hb_state))
+            self.hb_next_ns += self.T_ns
+            if now_ns >= self.hb_next_ns:  # fell behind: re-phase, no burst
+                self.hb_next_ns = now_ns + self.T_ns
+
+    def wait_for_peers(self) -> None:
+        """Heartbeat until every peer has been heard (``wait_peers_s``), else RuntimeError."""
+        t_end = self.clock.now_ns() + round(self.cfg.wait_peers_s * 1e9)
+        while not all(self.last_heard[p] is not None for p in self.peers):
+            now = self.clock.now_ns()
+            if now > t_end or self.stop:
+                missing = [p for p in self.peers if self.last_heard[p] is None]
+                raise RuntimeError(f"{self.name}: no word from {', '.join(missing)} in "
+                                   f"{self.cfg.wait_peers_s} s")  # fmt: skip
+            self.heartbeat(now)
+            self.poll(0.002)
+
+    def announce(self, state: int, times: int = 3) -> None:
+        """Tell the peers this node ends (repeated: UDP may lose one)."""
+        for _ in range(times):
+            self.send(Heartbeat(state))
+
+    # -- results ----------------------------------------------------------------------------
+    def timing(self) -> dict:
+        """This node's timing figures and packet counts (timing.json)."""
+        return {
+            "node": self.name,
+            "pid": os.getpid(),
+            "transport": self.cfg.transport,
+            **self.stats.summary(),
+            "packets_accepted": self.dec.accepted,
+            "packets_dropped": dict(self.dec.drops),
+            "send_errors": getattr(self.tr, "send_errors", 0),
+        }
+
+    def write_timing(self) -> None:
+        if self.out_dir is not None:
+            path = self.out_dir / "timing.json"
+            tmp = path.with_name("timing.json.part")
+            tmp.write_text(json.dumps(self.timing(), indent=1) + "\n")
+            tmp.replace(path)
+
+    def close(self) -> None:
+        self.write_timing()
+        self.faults.close()

@@ -1,0 +1,238 @@
+"""The plant node: the simulated Nomad, the arm's joints and inner loop, contact and sensor,
+stepped every plant tick (1 ms) in real time, in catch-up batches on absolute deadlines.
+
+Tick k+1 is due at ``epoch + (k+1) dt``; each wake steps every tick that is due, then sleeps to
+the next. Further behind than ``max_lag_s``, the plant re-phases (moves its epoch, counts it,
+notes DEADLINE_OVERRUN) instead of bursting. Every arm period it publishes WrenchStamped,
+Odometry and JointState of the state at that tick and writes its log row.
+
+Commands: the arm's joint velocity computed from the state of tick k is used from tick
+``k + command_delay_ticks`` (earlier if it is late: on arrival), the vehicle's body velocity
+likewise, through the watchdogs of :mod:`uvms.runtime.watchdog`. Unlike :class:`Plant.step`,
+the ROV emulation runs in the vehicle node (as on the thesis's lower computer): the Nomad
+follows the commanded nu (fig. 3.5).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uvms.contact.reaction import planar_wrench
+from uvms.frames import R_wv
+from uvms.runtime.messages import (
+    Heartbeat,
+    JointState,
+    MsgType,
+    Odometry,
+    WrenchStamped,
+)
+from uvms.runtime.node import Node
+from uvms.runtime.recorder import RowWriter
+from uvms.runtime.watchdog import CommandWatchdog
+from uvms.sim.plant import Plant, PlantState
+from uvms.vehicles import nomad_step
+
+__all__ = ["PlantNode", "step_commanded", "PLANT_COLUMNS"]
+
+PLANT_COLUMNS = (
+    "tick", "ee_x", "ee_y", "ee_z", "force_x", "force_y", "force_z", "veh_x", "veh_y",
+    "veh_yaw", "q1", "q2", "q3", "q4", "q5", "q6", "veh_force_x", "veh_force_y", "torque_x",
+    "torque_y", "torque_z", "ee_rigid_x", "ee_rigid_y", "ee_rigid_z", "penetration", "veh_u",
+    "veh_v", "veh_r", "veh_moment_z", "push_x", "push_y", "push_z", "plant_limited",
+    "sensor_saturated", "arm_u_applied_norm", "wall_s",
+)  # fmt: skip
+
+
+def step_commanded(
+    plant: Plant, st: PlantState, u: np.ndarray, nu: np.ndarray, t_next: float
+) -> PlantState:
+    """:meth:`Plant.step` with the Nomad following a commanded body velocity nu (3,) in v
+    (m/s, m/s, rad/s) instead of the built-in ROV model: joints as there (4.22 or the
+    first-order inner loop of fig. 4.2, clamped to the limits), Nomad ``cmd_w = R_wv nu``."""
+    dt, arm = plant.dt, plant.arm
+    u = np.asarray(u, dtype=float)
+    if plant.T_joint is None:
+        q_dot = u
+    else:
+        q_dot = u + (st.q_dot - u) * np.exp(-dt / plant.T_joint)
+    q = st.q + q_dot * dt
+    q_c = np.clip(q, arm.q_min, arm.q_max)
+    limited = bool(np.any(q_c != q))
+    if limited:
+        q_dot = np.where(q_c != q, 0.0, q_dot)
+    nu = np.asarray(nu, dtype=float)
+    nomad = nomad_step(plant.nomad_params, st.nomad, R_wv(float(st.nomad.eta[2])) @ nu, dt)
+    x, tip_c, push_w, s, reading, tau_E6 = plant._measure(q_c, nomad, t_next, st.sensor, False)
+    return PlantState(
+        q_c, q_dot, nomad, nu, s, reading, planar_wrench(tau_E6), tau_E6, x, tip_c, push_w,
+        limited,
+    )  # fmt: skip
+
+
+def _newest_due(cmds: list, j: int, delay: int):
+    """Pop the newest (tick, value) with tick + delay <= j and everything older."""
+    due = [c for c in cmds if c[0] + delay <= j]
+    if not due:
+        return None
+    best = max(due, key=lambda c: c[0])
+    cmds[:] = [c for c in cmds if c[0] > best[0]]
+    return best
+
+
+class PlantNode(Node):
+    name = "plant"
+    peers = ("arm", "vehicle")
+
+    def __init__(self, cfg, setup, transport, clock=None, out_dir=None) -> None:
+        super().__init__(cfg, setup, transport, clock, out_dir)
+        self.plant = setup.plant()
+        self.st = self.plant.initial_state(setup.q0, setup.eta0)
+        D, n = cfg.command_delay_ticks, setup.n_arm
+        self.arm_wd = CommandWatchdog(setup.arm.n, n, cfg.hold_periods, cfg.latch_periods,
+                                      cfg.ramp_periods * n, start_tick=D)  # fmt: skip
+        self.veh_wd = CommandWatchdog(3, n, cfg.hold_periods, None, 0, start_tick=D)
+        self.arm_cmds: list = []
+        self.veh_cmds: list = []
+        self.k = 0
+        self.u = np.zeros(setup.arm.n)
+        self.limited = False
+        self.late_commands = 0
+        self.finished = False
+        self.epoch_ns: int | None = None
+        self.rows = None if out_dir is None else RowWriter(out_dir, "rows", PLANT_COLUMNS)
+
+    def on_message(self, h, msg) -> None:
+        if h.type == MsgType.ARM_CMD:
+            if len(msg.velocity) == self.setup.arm.n:
+                self.arm_cmds.append((h.tick, msg.velocity))
+            else:
+                self.dec.drops["malformed"] += 1
+        elif h.type == MsgType.VEHICLE_CMD:
+            self.veh_cmds.append((h.tick, msg.nu))
+
+    def on_reset(self, msg) -> None:
+        if msg.code in ("", "ARM_CMD_LATCHED"):
+            self._changes(self.arm_wd.reset(self.k), "ARM", "explicit reset")
+
+    def _changes(self, changes, who: str, why: str) -> None:
+        now = self.clock.now_ns()
+        for kind, active in changes:
+            code = f"{who}_CMD_TIMEOUT" if kind == "timeout" else f"{who}_CMD_LATCHED"
+            if active:
+                self.faults.raise_(code, why, self.t_s, now)
+            else:
+                self.faults.clear(code, why, self.t_s, now)
+
+    # -- one tick ---------------------------------------------------------------------------
+    def step_tick(self) -> None:
+        """Apply the due commands through the watchdogs and advance the plant by one tick."""
+        j, D, n = self.k, self.cfg.command_delay_ticks, self.setup.n_arm
+        c = _newest_due(self.arm_cmds, j, D)
+        if c is not None:
+            self.late_commands += c[0] + D < j
+            self._changes(self.arm_wd.command(j, c[1]), "ARM", "arm commands again")
+        u, ch = self.arm_wd.output(j)
+        self._changes(ch, "ARM", f"no arm command for {(j - self.arm_wd.j_last) // n} periods")
+        c = _newest_due(self.veh_cmds, j, D)
+        if c is not None:
+            self._changes(self.veh_wd.command(j, c[1]), "VEH", "vehicle commands again")
+        nu, ch = self.veh_wd.output(j)
+        self._changes(ch, "VEH", "no vehicle command: the Nomad stops")
+        self.u = u
+        self.st = step_commanded(self.plant, self.st, u, nu, (j + 1) * self.setup.dt)
+        self.limited |= self.st.joint_limited
+        self.k += 1
+        if self.k % n == 0:
+            self.publish()
+
+    def publish(self) -> None:
+        """Send the state of tick k (wrench, odometry, joints, in that order) and log a row."""
+        st, k = self.st, self.k
+        self.tick = k
+        r = st.reading
+        w = np.asarray(r.wrench, dtype=float)
+        sat = int(sum(1 << i for i, s in enumerate(np.atleast_1d(r.saturated)) if s))
+        self.send(WrenchStamped(w[:3], w[3:], sat), k)
+        self.send(Odometry(st.nomad.eta, st.nomad.eta_dot), k)
+        self.send(JointState(st.q, st.q_dot, self.limited), k)
+        if self.rows is not None:
+            R = self.rows
+            R.set("tick", k)
+            R.set("ee_x", st.x_rigid_w if st.tip is None else st.tip.x_tip_w)
+            R.set("force_x", w)
+            R.set("veh_x", st.nomad.eta)
+            R.set("q1", st.q)
+            R.set("veh_force_x", st.tau_E6[:2])
+            R.set("ee_rigid_x", st.x_rigid_w)
+            R.set("penetration", 0.0 if st.tip is None else st.tip.delta)
+            R.set("veh_u", st.nu)
+            R.set("veh_moment_z", st.tau_E6[5])
+            R.set("push_x", st.push_w)
+            R.set("plant_limited", float(self.limited))
+            R.set("sensor_saturated", float(sat != 0))
+            R.set("arm_u_applied_norm", float(np.linalg.norm(self.u)))
+            R.set("wall_s", self.clock.now_ns() * 1e-9)
+            R.commit()
+        self.limited = False
+
+    # -- the real-time loop -----------------------------------------------------------------
+    def start(self) -> None:
+        """Wait for the peers, then set the epoch and publish the state at tick 0."""
+        self.wait_for_peers()
+        now = self.clock.now_ns()
+        self.epoch_ns = self.watch_from_ns = now
+        self.hb_state = Heartbeat.RUNNING
+        self.publish()
+
+    def iterate(self) -> None:
+        """One wake: step the due ticks (re-phasing when too far behind), then sleep."""
+        s, dt_ns = self.setup, self.dt_ns
+        now = self.clock.now_ns()
+        due = (now - self.epoch_ns) // dt_ns
+        max_lag = max(1, round(self.cfg.max_lag_s * 1e9 / dt_ns))
+        if due - self.k > max_lag:
+            slip = due - self.k - 1
+            self.epoch_ns += slip * dt_ns
+            self.stats.rephases += 1
+            self.faults.note("DEADLINE_OVERRUN", f"plant {slip} ticks behind: re-phased",
+                             self.t_s, now)  # fmt: skip
+            due = self.k + 1
+        while self.k < min(due, s.n_ticks):
+            self.poll(0.0)
+            deadline = self.epoch_ns + (self.k + 1) * dt_ns
+            start = self.clock.now_ns()
+            self.stats.record(deadline, start)
+            self.stats.overruns += start - deadline > self.T_ns
+            self.step_tick()
+        now = self.clock.now_ns()
+        self.poll(0.0)
+        self.check_peers(now)
+        self.heartbeat(now)
+        if self.k >= s.n_ticks:
+            self.finished = True
+            return
+        nxt = self.epoch_ns + (self.k + 1) * dt_ns
+        self.clock.sleep_until(max(nxt, now + round(self.cfg.wake_s * 1e9) // 2))
+
+    def run(self) -> None:
+        try:
+            self.start()
+            while not self.finished and not self.stop:
+                self.iterate()
+        finally:
+            self.end()
+
+    def end(self) -> None:
+        if self.stop and not self.finished:
+            self.faults.note("STOPPED", f"plant stopped by a signal at tick {self.k}",
+                             self.t_s, self.clock.now_ns())  # fmt: skip
+        self.announce(Heartbeat.FINISHED if self.finished else Heartbeat.STOPPING)
+        if self.rows is not None:
+            self.rows.close()
+        self.close()
+
+    def timing(self) -> dict:
+        d = super().timing()
+        d.update(finished=self.finished, ticks=self.k, late_commands=self.late_commands,
+                 refused_while_latched=self.arm_wd.refused)  # fmt: skip
+        return d

@@ -1,0 +1,49 @@
+"""Run one node as a process: ``uvms node NAME --config FILE``.
+
+SIGINT and SIGTERM end the node's loop at its next wake; it then tells its peers, closes its
+rows, faults and timing files, and returns 0.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from pathlib import Path
+
+from uvms.runtime.arm_node import ArmNode
+from uvms.runtime.config import NODES, RuntimeConfig
+from uvms.runtime.plant_node import PlantNode
+from uvms.runtime.setup import build_setup
+from uvms.runtime.transport import make_transport
+from uvms.runtime.vehicle_node import VehicleNode
+from uvms.scenarios import load_scenario
+
+__all__ = ["NODE_CLASSES", "make_node", "run_node"]
+
+NODE_CLASSES = {"plant": PlantNode, "arm": ArmNode, "vehicle": VehicleNode}
+
+
+def make_node(name: str, cfg: RuntimeConfig, transport=None, clock=None):
+    """The node ``name`` of the run ``cfg`` (its transport made from cfg unless given)."""
+    if name not in NODES:
+        raise ValueError(f"node: expected one of {', '.join(NODES)}, got {name!r}")
+    setup = build_setup(load_scenario(cfg.scenario))
+    tr = transport or make_transport(cfg.transport, name, cfg.endpoints)
+    return NODE_CLASSES[name](cfg, setup, tr, clock, Path(cfg.out) / name)
+
+
+def run_node(name: str, cfg: RuntimeConfig) -> int:
+    """Run node ``name`` to the end of the run (or a signal); exit status 0, 1 on error."""
+    node = make_node(name, cfg)
+
+    def stop(signum, frame):
+        node.stop = True
+
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, stop)
+        signal.signal(signal.SIGTERM, stop)
+    try:
+        node.run()
+    finally:
+        node.tr.close()
+    return 0

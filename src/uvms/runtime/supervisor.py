@@ -1,0 +1,140 @@
+"""``uvms up``: the three nodes as local processes, then one run directory.
+
+It writes ``scenario.toml`` and ``runtime.toml`` (free loopback ports), starts
+``python -m uvms node NAME --config runtime.toml`` for plant, arm and vehicle (their output in
+``nodes/NAME.log``, their pids in ``pids.json``), waits for the plant to end, lets the others
+end on its FINISHED heartbeat (or stops them), and joins ``nodes/*`` into ``signals.csv``,
+``timing.json`` and ``faults.jsonl``. SIGINT or SIGTERM: passed to the nodes as SIGTERM; the
+files are still written, from what the nodes logged.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from uvms.runtime.config import NODES, RuntimeConfig, config_to_toml
+from uvms.runtime.merge import merge_faults, merge_rows, merge_timing
+from uvms.runtime.setup import build_setup
+
+__all__ = ["free_ports", "run_up", "UpResult"]
+
+
+def free_ports(n: int, host: str = "127.0.0.1") -> list[int]:
+    """n ports free for both TCP and UDP on host (as far as one can tell now)."""
+    ports: list[int] = []
+    socks = []
+    while len(ports) < n:
+        t = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        t.bind((host, 0))
+        p = t.getsockname()[1]
+        u = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            u.bind((host, p))
+        except OSError:
+            t.close()
+            continue
+        socks += [t, u]
+        ports.append(p)
+    for s in socks:
+        s.close()
+    return ports
+
+
+class UpResult:
+    def __init__(self, result, timing, faults, exits, signalled) -> None:
+        self.result, self.timing, self.faults = result, timing, faults
+        self.exits, self.signalled = exits, signalled
+
+
+def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
+           settings: dict | None = None, on_start=None) -> UpResult:  # fmt: skip
+    """Run ``scenario`` as three processes; files in ``out``. on_start(pids) once started."""
+    from uvms.cli import _write_scenario
+
+    setup = build_setup(scenario)  # check before starting anything
+    out.mkdir(parents=True, exist_ok=True)
+    nodes_dir = out / "nodes"
+    shutil.rmtree(nodes_dir, ignore_errors=True)
+    nodes_dir.mkdir()
+    for name in ("signals.csv", "timing.json", "faults.jsonl"):
+        (out / name).unlink(missing_ok=True)
+    _write_scenario(scenario, out / "scenario.toml", how)
+    ports = free_ports(3)
+    endpoints = {n: f"127.0.0.1:{p}" for n, p in zip(NODES, ports, strict=True)}
+    cfg = RuntimeConfig(scenario="scenario.toml", out="nodes", transport=transport,
+                        endpoints=endpoints)
+    if settings:
+        cfg = replace(cfg, **settings)
+    cfg_path = out / "runtime.toml"
+    cfg_path.write_text(config_to_toml(cfg), encoding="utf-8")
+    signalled: list[int] = []
+    procs: dict[str, subprocess.Popen] = {}
+
+    def forward(signum, frame):
+        signalled.append(signum)
+        for p in procs.values():
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+
+    old = {s: signal.signal(s, forward) for s in (signal.SIGINT, signal.SIGTERM)}
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    try:
+        for name in NODES:
+            log = open(nodes_dir / f"{name}.log", "w")  # noqa: SIM115
+            procs[name] = subprocess.Popen(
+                [sys.executable, "-m", "uvms", "node", name, "--config", str(cfg_path)],
+                stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True,
+            )
+            log.close()
+        pids = {n: p.pid for n, p in procs.items()}
+        (out / "pids.json").write_text(json.dumps(pids) + "\n")
+        if on_start is not None:
+            on_start(pids)
+        while procs["plant"].poll() is None and not all_dead(procs, ("arm", "vehicle")):
+            time.sleep(0.05)
+        if procs["plant"].poll() is None:  # both controllers died: stop the plant too
+            procs["plant"].send_signal(signal.SIGTERM)
+        _reap(procs, grace_s=5.0)
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        for p in procs.values():
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+    exits = {n: p.returncode for n, p in procs.items()}
+    timing = merge_timing(nodes_dir, out / "timing.json", pids, exits)
+    faults = merge_faults(nodes_dir, out / "faults.jsonl")
+    finished = bool(timing["plant"].get("finished"))
+    reason = "" if finished else (
+        f"stopped by signal {signalled[0]}" if signalled else "the plant ended early"
+    )
+    result = merge_rows(nodes_dir, setup, finished, reason)
+    result.to_csv(out / "signals.csv")
+    return UpResult(result, timing, faults, exits, signalled)
+
+
+def all_dead(procs, names) -> bool:
+    return all(procs[n].poll() is not None for n in names)
+
+
+def _reap(procs, grace_s: float) -> None:
+    """Give the nodes grace_s to end on their own, then SIGTERM, then SIGKILL."""
+    t_end = time.monotonic() + grace_s
+    while time.monotonic() < t_end and not all_dead(procs, procs):
+        time.sleep(0.05)
+    for p in procs.values():
+        if p.poll() is None:
+            p.send_signal(signal.SIGTERM)
+    t_end = time.monotonic() + grace_s
+    while time.monotonic() < t_end and not all_dead(procs, procs):
+        time.sleep(0.05)

@@ -1,0 +1,213 @@
+"""What a replay shows, as numbers: body poses per frame, paths, force arrow, surface.
+
+Everything here is pure numpy, independent of the viewer, so that tests can check the drawn
+scene against the kinematics (the tool frame drawn is ``T_we = T_wv T_vb T_be(q)`` of Eq. 2.14
+at the logged q and vehicle pose).
+
+Bodies, each a (k, 4, 4) pose in the world w per frame:
+
+- ``vehicle``: ``T_wv(eta)`` (Eq. D.1), eta = (veh_x, veh_y, veh_yaw).
+- the arm base b sits on the vehicle at ``T_vb`` (Eq. D.2), drawn as part of the vehicle.
+- ``link1``, ``upper_arm``, ``forearm``: frames 1, 2, 3 of the Zebra-Zero chain (Eq. D.3),
+  ``T_b1 = [Rz(q1) Rx(pi/2), 0]``, ``T_12 = Rz(q2) Tx(L1)``, ``T_23 = Rz(q3 + pi/2) Tx(L2)``;
+  the upper arm lies on -x2 from the elbow to the shoulder, the forearm on -x3 from the wrist
+  centre to the elbow.
+- ``wrist``: the wrist p, ``Arm.fk_wrist(q)`` (Eq. D.4); the tool runs along +z_p.
+- ``tool``: the rigid tool tip e, ``Arm.fk(q)`` (Eq. D.8).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from uvms.arms.zebra_zero import ZebraZero
+from uvms.frames import Mounting, T_wv
+from uvms.scenarios.schema import SurfaceSpec
+from uvms.sim.result import Result
+from uvms.spatial import make_transform, rot_x, rot_z
+
+__all__ = [
+    "BODIES",
+    "ReplayFrames",
+    "SurfaceView",
+    "arm_frames",
+    "frame_rows",
+    "replay_frames",
+    "rotation_y_to",
+    "surface_view",
+]
+
+BODIES: tuple[str, ...] = (
+    "vehicle",
+    "link1",
+    "upper_arm",
+    "forearm",
+    "wrist",
+    "tool",
+)
+_POSE_SIGNALS = ("veh_x", "veh_y", "veh_yaw", "q1", "q2", "q3", "q4", "q5", "q6")
+
+
+def arm_frames(arm: ZebraZero, q: np.ndarray) -> dict[str, np.ndarray]:
+    """Frames of the Zebra-Zero's bodies in its base b at joints ``q`` (6,) rad, each (4, 4).
+
+    Keys ``link1``, ``upper_arm``, ``forearm`` (frames 1, 2, 3 of Eq. D.3), ``wrist``
+    (``fk_wrist``, Eq. D.4) and ``tool`` (``fk``, Eq. D.8).
+    """
+    q = np.asarray(q, dtype=float)
+    L1, L2 = arm.params.L1, arm.params.L2
+    T_b1 = make_transform(rot_z(q[0]) @ rot_x(np.pi / 2), np.zeros(3))
+    T_12 = make_transform(rot_z(q[1]), rot_z(q[1]) @ np.array([L1, 0.0, 0.0]))
+    R_23 = rot_z(q[2] + np.pi / 2)
+    T_23 = make_transform(R_23, R_23 @ np.array([L2, 0.0, 0.0]))
+    T_b2 = T_b1 @ T_12
+    return {
+        "link1": T_b1,
+        "upper_arm": T_b2,
+        "forearm": T_b2 @ T_23,
+        "wrist": arm.fk_wrist(q),
+        "tool": arm.fk(q),
+    }
+
+
+def rotation_y_to(d: np.ndarray) -> np.ndarray:
+    """Rotation (3, 3) taking the unit y axis onto the direction of ``d`` (3,), any length > 0.
+
+    The viewer's cylinders and arrows lie along their local y axis (three.js convention).
+    """
+    d = np.asarray(d, dtype=float)
+    n = np.linalg.norm(d)
+    if not n > 0.0:
+        raise ValueError("d: direction must be non-zero")
+    d = d / n
+    y = np.array([0.0, 1.0, 0.0])
+    c = float(y @ d)
+    if c < -1.0 + 1e-12:
+        return np.diag([1.0, -1.0, -1.0])  # half turn about x
+    v = np.cross(y, d)
+    V = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    return np.eye(3) + V + V @ V / (1.0 + c)
+
+
+def frame_rows(t: np.ndarray, valid: np.ndarray, fps: float) -> np.ndarray:
+    """Indices of the rows shown as frames: the valid row nearest each ``t0 + k / fps``.
+
+    t: (n,) s, increasing. valid: (n,) bool, rows whose pose is known. Returns (k,) ints,
+    increasing, without repeats; empty when no row is valid.
+    """
+    idx = np.flatnonzero(valid)
+    if idx.size == 0:
+        return idx
+    tv = t[idx]
+    targets = np.arange(tv[0], tv[-1] + 0.5 / fps, 1.0 / fps)
+    if tv.size == 1:
+        return idx
+    right = np.clip(np.searchsorted(tv, targets), 1, tv.size - 1)
+    left = right - 1
+    nearest = np.where(targets - tv[left] <= tv[right] - targets, left, right)
+    return np.unique(idx[nearest])
+
+
+@dataclass(frozen=True)
+class ReplayFrames:
+    """The animated part of a replay.
+
+    rows: (k,) row indices of the result shown. t: (k,) their times (s). poses: body name ->
+    (k, 4, 4) pose in w. tip_w: (k, 3) logged tool tip ee_* (the deformed tip) in w (m).
+    force_w: (k, 3) measured force on the tool rotated from the wrist frame p to w,
+    ``R_wp f_p`` (N, thesis sign: compression negative); NaN samples are 0.
+    """
+
+    rows: np.ndarray
+    t: np.ndarray
+    poses: Mapping[str, np.ndarray]
+    tip_w: np.ndarray
+    force_w: np.ndarray
+
+
+def replay_frames(
+    result: Result, arm: ZebraZero, mounting: Mounting, fps: float = 25.0
+) -> ReplayFrames:
+    """Body poses, tool tip and force in w at about ``fps`` frames per second of sim time.
+
+    Rows whose vehicle pose or joints are not finite are skipped. Raises ``ValueError`` naming
+    ``result`` when no row has a finite pose, ``fps`` when it is not positive.
+    """
+    if not fps > 0.0:
+        raise ValueError(f"fps: must be > 0, got {fps}")
+    pose = result.columns(*_POSE_SIGNALS)
+    t = result.t
+    valid = np.all(np.isfinite(pose), axis=1) & np.isfinite(t)
+    rows = frame_rows(t, valid, fps)
+    if rows.size == 0:
+        raise ValueError("result: no row with finite veh_x, veh_y, veh_yaw and q1..q6")
+    poses = {name: np.empty((rows.size, 4, 4)) for name in BODIES}
+    force_p = np.nan_to_num(result.columns("force_x", "force_y", "force_z")[rows])
+    force_w = np.empty_like(force_p)
+    for k, i in enumerate(rows):
+        T_w_v = T_wv(pose[i, :3])
+        T_w_b = T_w_v @ mounting.T_vb
+        poses["vehicle"][k] = T_w_v
+        for name, T_bx in arm_frames(arm, pose[i, 3:]).items():
+            poses[name][k] = T_w_b @ T_bx
+        force_w[k] = poses["wrist"][k][:3, :3] @ force_p[k]
+    tip = result.columns("ee_x", "ee_y", "ee_z")[rows]
+    tip = np.where(np.isfinite(tip), tip, np.stack([p[:3, 3] for p in poses["tool"]]))
+    return ReplayFrames(rows, t[rows], poses, tip, force_w)
+
+
+@dataclass(frozen=True)
+class SurfaceView:
+    """The surface as one shape: a thin box (plane) or a cylinder, lying along local y.
+
+    kind: "plane", "cylinder" or "none". T_ws: (4, 4) pose of the shape's centre, its y axis
+    along the plane's normal or the cylinder's axis. size: (3,) m, box (width, thickness,
+    height) or cylinder (radius, height, radius).
+    """
+
+    kind: str
+    T_ws: np.ndarray
+    size: np.ndarray
+
+
+_PLANE_THICKNESS_M = 0.01
+
+
+def surface_view(surface: SurfaceSpec, around_w: np.ndarray, margin_m: float = 0.2) -> SurfaceView:
+    """The patch of ``surface`` shown around the points ``around_w`` (n, 3) m in w.
+
+    Plane: a box of thickness 0.01 m behind the plane (its front face on the plane), centred on
+    the points' mean projected onto the plane and wide enough to hold them with ``margin_m``
+    to spare. Cylinder: the cylinder of the scenario's radius about its axis, centred on the
+    points' mean along the axis, ``margin_m`` longer each side than their spread.
+    """
+    pts = np.asarray(around_w, dtype=float).reshape(-1, 3)
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
+    if surface.kind == "none":
+        return SurfaceView("none", np.eye(4), np.zeros(3))
+    p0 = np.asarray(surface.point, dtype=float)
+    mean = pts.mean(axis=0) if pts.size else p0
+    if surface.kind == "plane":
+        n = np.asarray(surface.normal, dtype=float)
+        n = n / np.linalg.norm(n)
+        on_plane = mean - n * float((mean - p0) @ n)
+        spread = float(np.max(np.linalg.norm(pts - mean, axis=1))) if pts.size else 0.0
+        w = max(0.6, 2.0 * (spread + margin_m))
+        centre = on_plane - n * _PLANE_THICKNESS_M / 2
+        return SurfaceView(
+            "plane", make_transform(rotation_y_to(n), centre), np.array([w, _PLANE_THICKNESS_M, w])
+        )
+    if surface.kind == "cylinder":
+        a = np.asarray(surface.axis, dtype=float)
+        a = a / np.linalg.norm(a)
+        s = (pts - p0) @ a if pts.size else np.zeros(1)
+        centre = p0 + a * float(0.5 * (s.min() + s.max()))
+        height = float(s.max() - s.min()) + 2 * margin_m
+        r = float(surface.radius)
+        return SurfaceView(
+            "cylinder", make_transform(rotation_y_to(a), centre), np.array([r, height, r])
+        )
+    raise ValueError(f"surface.kind: cannot draw {surface.kind!r}")

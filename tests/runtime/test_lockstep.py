@@ -1,0 +1,61 @@
+"""The three nodes on one in-memory bus and one fake clock, stepped in lock step: the same
+computation as :func:`uvms.sim.simulate`, split across nodes, with the commands used
+``command_delay_ticks`` later and the ROV emulation's nu held over an arm period. So the run
+follows the in-process one closely: compared over 1 s of line-contact (force onset and
+settling included)."""
+
+from __future__ import annotations
+
+import numpy as np
+from conftest import ENDPOINTS
+
+from uvms.runtime.arm_node import ArmNode
+from uvms.runtime.clock import FakeClock
+from uvms.runtime.config import RuntimeConfig
+from uvms.runtime.merge import merge_rows
+from uvms.runtime.plant_node import PlantNode
+from uvms.runtime.transport import MemoryBus
+from uvms.runtime.vehicle_node import VehicleNode
+from uvms.sim import SIGNALS, simulate
+
+
+def test_lockstep_nodes_follow_the_in_process_run(setup_1s, tmp_path):
+    cfg = RuntimeConfig(scenario="unused", endpoints=ENDPOINTS)
+    clock, bus = FakeClock(10**9), MemoryBus()
+    nodes = {n: cls(cfg, setup_1s, bus.transport(n), clock, tmp_path / n)
+             for n, cls in (("plant", PlantNode), ("arm", ArmNode), ("vehicle", VehicleNode))}
+    for n in ("arm", "vehicle"):
+        nodes[n].heartbeat(clock.now_ns())
+    nodes["plant"].start()
+    nodes["arm"].start()
+    nodes["vehicle"].start()
+    while not nodes["plant"].finished:
+        nodes["plant"].iterate()
+        nodes["arm"].iterate(0.0)
+        nodes["vehicle"].iterate(0.0)
+    nodes["plant"].end()
+    for n in ("arm", "vehicle"):
+        nodes[n].iterate(0.0)  # hears FINISHED
+        assert nodes[n].stop and nodes[n].finished
+        nodes[n].end()
+    assert nodes["plant"].late_commands == 0
+    assert not [e for e in nodes["plant"].faults.events if e["active"]]
+    got = merge_rows(tmp_path, setup_1s, True, "")
+    ref = simulate(setup_1s.scenario)
+    assert got.names == tuple(SIGNALS) == ref.names
+    assert got.data.shape == ref.data.shape
+    assert np.array_equal(got.t, ref.t)
+    assert np.isnan(got["u1"]).sum() == 0
+    # the first command (large: the tip starts compressed) acts D ticks later than in-process:
+    # the joints lag by at most what it would have moved them in those ticks, then converge
+    D, dt = cfg.command_delay_ticks, setup_1s.dt
+    dq = np.abs(got.columns("q1", "q2", "q3") - ref.columns("q1", "q2", "q3"))
+    u0 = np.abs(ref.columns("u1", "u2", "u3")[0])
+    assert np.all(dq.max(axis=0) <= u0 * D * dt * 1.05 + 1e-4)
+    assert dq[got.t >= 0.5].max() < 0.25 * dq.max()
+    assert np.max(np.abs(got["ee_x"] - ref["ee_x"])) < 1e-4
+    late = got.t >= 0.5
+    assert abs(got["force_z"][late].mean() - ref["force_z"][late].mean()) < 0.1
+    assert np.max(np.abs(got.columns("veh_x", "veh_y") - ref.columns("veh_x", "veh_y"))) < 1e-4
+    # the vehicle's columns are held between its updates, as in-process
+    assert np.allclose(got["veh_ref_x"], ref["veh_ref_x"], atol=1e-6)

@@ -1,0 +1,123 @@
+"""Framing: every message round-trips; junk, truncated, oversized, wrong-version and
+out-of-order datagrams are dropped and counted by reason, never returned."""
+
+from __future__ import annotations
+
+import struct
+import zlib
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from uvms.runtime.messages import (
+    MAX_DATAGRAM,
+    BodyVelocityCommand,
+    Decoder,
+    Encoder,
+    Fault,
+    FaultReset,
+    Heartbeat,
+    JointState,
+    JointVelocityCommand,
+    Odometry,
+    WrenchStamped,
+)
+
+MSGS = [
+    JointState(np.arange(6) * 0.1, -np.arange(6) * 0.01, True),
+    WrenchStamped(np.array([1.0, -2.0, -10.5]), np.array([0.1, 0.2, 0.3]), 0b100),
+    Odometry(np.array([0.1, -0.2, 0.3]), np.array([0.01, 0.02, -0.03])),
+    JointVelocityCommand(np.linspace(-1, 1, 6)),
+    BodyVelocityCommand(np.array([0.01, -0.02, 0.003])),
+    Heartbeat(Heartbeat.RUNNING),
+    Fault("ARM_CMD_TIMEOUT", True, "no arm command for 4 periods"),
+    FaultReset("ARM_CMD_LATCHED"),
+]
+
+
+def _same(a, b) -> bool:
+    for k, v in vars(a).items():
+        w = getattr(b, k)
+        if isinstance(v, np.ndarray):
+            if not np.array_equal(v, w):
+                return False
+        elif v != w:
+            return False
+    return type(a) is type(b)
+
+
+@pytest.mark.parametrize("msg", MSGS, ids=lambda m: type(m).__name__)
+def test_round_trip(msg):
+    enc, dec = Encoder("plant", session=7), Decoder()
+    data = enc.encode(msg, tick=1234, stamp_ns=99)
+    assert len(data) <= MAX_DATAGRAM
+    h, back = dec.decode(data)
+    assert _same(msg, back)
+    assert (h.node, h.session, h.seq, h.stamp_ns, h.tick) == (1, 7, 1, 99, 1234)
+    assert h.type == msg.TYPE
+
+
+def _reframe(data: bytes, body_change) -> bytes:
+    """Change the datagram and fix its CRC (so only the intended defect remains)."""
+    body = body_change(bytearray(data[:-4]))
+    return bytes(body) + struct.pack("<I", zlib.crc32(bytes(body)))
+
+
+def test_each_defect_is_dropped_and_counted():
+    enc, dec = Encoder("arm"), Decoder()
+    good = enc.encode(JointVelocityCommand(np.ones(6)), 7, 0)
+    cases = {
+        "oversized": good + b"\0" * MAX_DATAGRAM,
+        "truncated": [good[:10], good[:-1], good[:40]],
+        "malformed": [
+            b"XX" + good[2:],  # magic
+            good[:-1] + bytes([good[-1] ^ 1]),  # CRC
+            good[:33] + bytes([good[33] ^ 0x40]) + good[34:],  # a flipped payload bit
+            _reframe(good, lambda b: b.__setitem__(3, 99) or b),  # unknown type
+            good + b"\0",  # trailing byte
+            enc.encode(JointVelocityCommand(np.array([np.nan] * 6)), 14, 0),  # NaN command
+        ],
+        "wrong_version": _reframe(good, lambda b: b.__setitem__(2, 2) or b),
+    }
+    for reason, items in cases.items():
+        for item in items if isinstance(items, list) else [items]:
+            before = dict(dec.drops)
+            assert dec.decode(item) is None, reason
+            assert dec.drops[reason] == before[reason] + 1, reason
+    assert dec.decode(good) is not None  # the intact one still passes after all that
+
+
+def test_out_of_order_and_duplicates_are_dropped_a_new_session_is_not():
+    enc, dec = Encoder("arm", session=1), Decoder()
+    first = enc.encode(JointVelocityCommand(np.ones(6)), 7, 0)
+    second = enc.encode(JointVelocityCommand(np.ones(6)), 14, 0)
+    assert dec.decode(second) is not None
+    assert dec.decode(first) is None  # older sequence number
+    assert dec.decode(second) is None  # duplicate
+    assert dec.drops["out_of_order"] == 2
+    # other message types keep their own sequence
+    assert dec.decode(enc.encode(Heartbeat(1), 14, 0)) is not None
+    restarted = Encoder("arm", session=2)  # the node restarted: its numbering starts again
+    assert dec.decode(restarted.encode(JointVelocityCommand(np.ones(6)), 21, 0)) is not None
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.binary(max_size=2 * MAX_DATAGRAM))
+def test_random_junk_is_never_accepted(junk):
+    dec = Decoder()
+    assert dec.decode(junk) is None
+    assert sum(dec.drops.values()) == 1
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, 200), st.integers(0, 255))
+def test_any_single_byte_change_is_refused(pos, value):
+    enc = Encoder("plant")
+    data = bytearray(enc.encode(WrenchStamped(np.ones(3), np.ones(3)), 7, 5))
+    pos %= len(data)
+    if data[pos] == value:
+        return
+    data[pos] = value
+    assert Decoder().decode(bytes(data)) is None

@@ -1,0 +1,66 @@
+"""The command watchdog's tick rules and the force-sample check."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from uvms.runtime.watchdog import CommandWatchdog, check_force
+
+P = 7  # period in ticks
+
+
+def test_hold_three_periods_ramp_from_the_fourth_latch_at_twenty():
+    wd = CommandWatchdog(2, P, hold=3, latch=20, ramp=3 * P, start_tick=0)
+    u = np.array([1.0, -2.0])
+    assert wd.command(0, u) == []
+    for j in range(1, 4 * P):  # up to 3 whole periods missing: held, no fault
+        out, ch = wd.output(j)
+        assert np.array_equal(out, u) and ch == [], j
+    out, ch = wd.output(4 * P)  # the 4th period missing
+    assert ch == [("timeout", True)]
+    assert np.allclose(out, u * (1 - 1 / (3 * P)))
+    prev = out
+    for j in range(4 * P + 1, 7 * P + 2):  # linear ramp, monotone, reaches zero and stays
+        out, ch = wd.output(j)
+        assert ch == [] and np.all(np.abs(out) <= np.abs(prev) + 1e-15)
+        prev = out
+    assert np.array_equal(prev, np.zeros(2))
+    out, ch = wd.output(20 * P - 1)
+    assert ch == []
+    out, ch = wd.output(20 * P)
+    assert ch == [("latch", True)] and not out.any()
+    assert wd.command(20 * P + 1, u) == [] and wd.refused == 1  # refused while latched
+    assert not wd.output(20 * P + 2)[0].any()
+    assert wd.reset(20 * P + 3) == [("latch", False), ("timeout", False)]
+    wd.command(20 * P + 4, u)
+    assert np.array_equal(wd.output(20 * P + 5)[0], u)
+
+
+def test_a_command_before_the_latch_clears_the_timeout():
+    wd = CommandWatchdog(1, P, hold=3, latch=20, ramp=0)
+    wd.command(0, np.ones(1))
+    assert wd.output(4 * P)[1] == [("timeout", True)]
+    assert wd.output(4 * P)[0][0] == 0.0  # ramp 0: zero at once
+    assert wd.command(5 * P, np.full(1, 3.0)) == [("timeout", False)]
+    assert wd.output(5 * P + 1)[0][0] == 3.0
+
+
+def test_without_latch_it_never_latches():
+    wd = CommandWatchdog(3, P, hold=3, latch=None, ramp=0)
+    wd.command(0, np.ones(3))
+    wd.output(4 * P)
+    out, ch = wd.output(1000 * P)
+    assert ch == [] and not wd.latched and not out.any()
+
+
+def test_check_force_names_the_cause():
+    lim = np.array([20.0, 20.0, 20.0, math.inf, math.inf, math.inf])
+    ok = np.array([0.0, 0.0, -10.0, 0.1, 0.0, 0.0])
+    assert check_force(ok, 0, lim, 0, 21) is None
+    assert check_force(ok, 0, lim, 21, 21) is None
+    assert check_force(ok, 0, lim, 22, 21) == "FORCE_STALE"
+    assert check_force(np.r_[ok[:2], np.nan, ok[3:]], 0, lim, 0, 21) == "FORCE_NAN"
+    assert check_force(np.r_[ok[:2], -20.0, ok[3:]], 0, lim, 0, 21) == "FORCE_SATURATED"
+    assert check_force(ok, 0b1, lim, 0, 21) == "FORCE_SATURATED"  # the driver's flag
