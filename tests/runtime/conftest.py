@@ -20,7 +20,8 @@ class Peer:
     """Sends as ``node`` on the bus and reads what arrives for ``node``."""
 
     def __init__(self, bus: MemoryBus, node: str, clock: FakeClock) -> None:
-        self.tr, self.enc, self.dec, self.clock = bus.transport(node), Encoder(node), Decoder(), clock
+        self.tr, self.enc, self.dec = bus.transport(node), Encoder(node), Decoder()
+        self.clock = clock
 
     def send(self, topic: str, msg, tick: int = 0) -> bytes:
         data = self.enc.encode(msg, tick, self.clock.now_ns())

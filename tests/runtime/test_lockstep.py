@@ -22,8 +22,10 @@ from uvms.sim import SIGNALS, simulate
 def test_lockstep_nodes_follow_the_in_process_run(setup_1s, tmp_path):
     cfg = RuntimeConfig(scenario="unused", endpoints=ENDPOINTS)
     clock, bus = FakeClock(10**9), MemoryBus()
-    nodes = {n: cls(cfg, setup_1s, bus.transport(n), clock, tmp_path / n)
-             for n, cls in (("plant", PlantNode), ("arm", ArmNode), ("vehicle", VehicleNode))}
+    nodes = {
+        n: cls(cfg, setup_1s, bus.transport(n), clock, tmp_path / n)
+        for n, cls in (("plant", PlantNode), ("arm", ArmNode), ("vehicle", VehicleNode))
+    }
     for n in ("arm", "vehicle"):
         nodes[n].heartbeat(clock.now_ns())
     nodes["plant"].start()
@@ -52,7 +54,8 @@ def test_lockstep_nodes_follow_the_in_process_run(setup_1s, tmp_path):
     dq = np.abs(got.columns("q1", "q2", "q3") - ref.columns("q1", "q2", "q3"))
     u0 = np.abs(ref.columns("u1", "u2", "u3")[0])
     assert np.all(dq.max(axis=0) <= u0 * D * dt * 1.05 + 1e-4)
-    assert dq[got.t >= 0.5].max() < 0.25 * dq.max()
+    # later the two runs answer the same sensor noise (0.5 N) 4 ms apart: 1e-3 rad is 0.3 mm
+    assert dq[got.t >= 0.5].max() < 1e-3
     assert np.max(np.abs(got["ee_x"] - ref["ee_x"])) < 1e-4
     late = got.t >= 0.5
     assert abs(got["force_z"][late].mean() - ref["force_z"][late].mean()) < 0.1

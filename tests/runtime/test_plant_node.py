@@ -12,7 +12,6 @@ from uvms.runtime.messages import (
     FaultReset,
     Heartbeat,
     JointVelocityCommand,
-    MsgType,
 )
 from uvms.runtime.plant_node import step_commanded
 from uvms.vehicles import rk4_step, rov3

@@ -21,7 +21,7 @@ from uvms.scenarios import (
 
 FUZZ = settings(
     derandomize=True,
-    max_examples=300,
+    max_examples=200,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )

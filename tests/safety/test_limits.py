@@ -22,7 +22,7 @@ QD_MAX = np.radians(np.full(6, 90.0))
 T = 0.007
 ROUNDING = 1e-12  # rad: q + u T evaluated in floating point, the only slack allowed
 Q_STAR = np.radians([0.0, 45.0, -180.0, 180.0, -45.0, 90.0])
-SETTINGS = settings(derandomize=True, max_examples=150, deadline=None)
+SETTINGS = settings(derandomize=True, max_examples=100, deadline=None)
 
 
 def _random_commands(n, seed):

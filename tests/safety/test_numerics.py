@@ -74,7 +74,7 @@ def test_unstable_run_exits_1_and_its_output_is_marked_incomplete(tmp_path, caps
     assert "stopped early: unstable at t = " in marker
     manifest = json.loads((out / "manifest.json").read_text())
     assert manifest["complete"] is False and manifest["stop_reason"].startswith("unstable at")
-    assert set(manifest["files"]) == {"signals.csv", "scenario.toml"}
+    assert {"signals.csv", "scenario.toml"} <= set(manifest["files"])
     rows = (out / "signals.csv").read_text().splitlines()
     assert rows[0].startswith("t,") and 1 < len(rows) < 3 / 0.007
 

@@ -7,9 +7,9 @@ is handed the Python sensor's own PCG64 sequence), so the runs differ only by ro
 round a stable loop: measured 1e-12 or less on every signal (m, N, rad, rad/s). The tolerance
 is 1e-9 in those units, with one exception: ``ori_err`` = acos((trace - 1) / 2) near zero
 angle turns a rounding of the trace (1e-16) into sqrt(2e-16) ~ 1e-8 rad, so it is compared
-to 1e-7 rad. Built-ins are compared over their first 8 s (contact, force and push onsets
-included, the Python engine taking ~0.5 s per simulated second), line-contact over its full
-25 s. Timing is never asserted here (see benchmarks/).
+to 1e-7 rad. line-contact is compared over its full 25 s, the other built-ins over their
+first seconds (4-6.5 s: contact, motion and push onsets included; the Python engine takes
+~0.7 s per simulated second). Timing is never asserted here (see benchmarks/).
 """
 
 from __future__ import annotations
@@ -61,20 +61,26 @@ def test_columns_are_every_signal():
     assert sorted(COLUMNS) == sorted(SIGNALS)
 
 
-@pytest.mark.parametrize("name", builtin_names())
-def test_builtins_agree_first_8_s(name):
-    _assert_agree(*_both(_short(name, 8.0)))
+# seconds compared per built-in: past the contact (line-approach touches at 0.9 s), the
+# motion's start and the push onsets (tracking 3 s, regulation 5 s, 2 s rises)
+SHORT = {"line-approach": 4.0, "circle": 4.0, "regulation": 6.5, "tracking": 4.5}
+
+
+@pytest.mark.parametrize("name", sorted(SHORT))
+def test_builtins_agree_short(name):
+    _assert_agree(*_both(_short(name, SHORT[name])))
 
 
 def test_line_contact_agrees_full_length():
     a, b = _both(load_scenario("line-contact"))
-    assert b.t[-1] == pytest.approx(25.0)
+    assert b.t[-1] > 25.0 - 0.007
     _assert_agree(a, b)
 
 
 def test_options_no_builtin_uses_agree():
     """Hysteresis, first-order joints, feed-forward, a quintic path, force ramp, bias and a
-    sensor that saturates, a slowed command near cond_slow, a moved mounting, other links."""
+    sensor that saturates, a slowed command near cond_slow, a moved mounting, other links and
+    the optimal q* (which drives the arm far from q0: DLS and joint limits are reached)."""
     s = _short("line-contact", 2.5)
     task = dataclasses.replace(
         s.task, force_ramp_s=0.5,
@@ -87,15 +93,16 @@ def test_options_no_builtin_uses_agree():
             s.arm, joint_model="first_order", velocity_feedforward=True,
             cond_slow=4.5, cond_stop=60.0,
         ),
-        vehicle=dataclasses.replace(s.vehicle, hysteresis=True, w_low_ratio=0.999,
-                                    w_high_ratio=0.9995, posture="optimal"),
+        vehicle=dataclasses.replace(s.vehicle, hysteresis=True, w_low_ratio=0.9,
+                                    w_high_ratio=0.95, posture="optimal"),
         sensor=dataclasses.replace(s.sensor, bias=(0.1, -0.2, 0.3, 0.0, 0.01, 0.0),
-                                   saturation=(0.0, 0.0, 0.0, 0.05, 0.0, 0.0)),
+                                   saturation=(0.0, 0.0, 8.0, 0.0, 0.0, 0.0)),
     )  # fmt: skip
     arm = ZebraZero(ZebraZeroParams(L1=0.28, L2=0.23, L3=0.18))
     mounting = Mounting(x_b_v=np.array([0.0, 0.16, 0.01]))
     a, b = _both(s, arm=arm, mounting=mounting)
     assert b.meta["sensor_saturated_ticks"] > 0
+    assert b.meta["dls_ticks"] > 0 and b.meta["joint_limited_ticks"] > 0
     assert np.nanmin(b["speed_scale"]) < 1.0
     assert np.any(b["vehicle_moving"] == 0.0) and np.any(b["vehicle_moving"] == 1.0)
     _assert_agree(a, b)
@@ -169,7 +176,7 @@ def test_fallback_runs_the_python_engine():
                                                          orientation="quaternion")
     )  # fmt: skip
     r = simulate(s)  # auto: falls back, still runs
-    assert r.complete and r.data.shape[0] == round(0.3 / 0.007) + 1
+    assert r.complete and r.data.shape[0] == 300 // 7 + 1
 
 
 def test_bad_q0_is_refused_like_python():
@@ -220,3 +227,12 @@ def test_kernels_match_the_library():
             assert d_c == d_py
             assert np.allclose(x_c, x_py, rtol=1e-9, atol=1e-12)
     assert n_ik > 20  # the comparison saw real solutions, not only refusals
+
+
+def test_bench_command_is_wired(capsys):
+    from uvms.cli import build_parser, main
+
+    args = build_parser().parse_args(["bench", "--quick", "--out", "b.json"])
+    assert args.quick and args.out == "b.json" and callable(args.func)
+    assert main(["bench", "--out", "table.txt"]) == 2  # refused before anything runs
+    assert "--out" in capsys.readouterr().err

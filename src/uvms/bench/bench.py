@@ -10,9 +10,11 @@ the same process and run, so that the ratios compare like with like:
 - one RK4 step of the 3-DOF ROV (3.8): NumPy (:func:`uvms.vehicles.rk4_step`) and compiled;
 - the closed loop per plant step (plant, both controllers, log amortised): the Python engine
   on a short run, the compiled engine on the whole 25 s ``line-contact`` run (1 ms steps),
-  with its factor over real time;
+  whole ``simulate()`` call (packing, noise table, result) and tick-loop kernel alone, with
+  its factor over real time;
 - the compiled engine's first call in fresh processes: whether numba's on-disk cache was
-  used (no compilation) and how long import plus first run took.
+  used (no compilation) and how long import plus first run took; and (not with ``quick``)
+  one process with an empty cache directory, which shows the compile time.
 
 Never run from the tests: speed is measured here, not asserted.
 """
@@ -26,6 +28,7 @@ import platform
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -71,12 +74,11 @@ def _kinematics(quick: bool) -> dict[str, float]:
     model = urdf.model
     data = model.createData()
     fid = urdf.tip_frame
-    J_pin = np.zeros((6, model.nv))
     frame = pin.LOCAL_WORLD_ALIGNED
 
     def pin_kin():
         pin.forwardKinematics(model, data, q)
-        pin.computeFrameJacobian(model, data, q, fid, frame, J_pin)
+        pin.computeFrameJacobian(model, data, q, fid, frame)
 
     T = np.zeros((4, 4))
     J = np.zeros((6, 6))
@@ -141,7 +143,7 @@ def _closed_loop(quick: bool) -> dict[str, Any]:
         t0 = time.perf_counter()
         simulate(short, engine="python")
         py.append((time.perf_counter() - t0) / ticks_short)
-    comp_short, comp_full = [], []
+    comp_short, comp_full, kernel = [], [], []
     for _ in range(5 if quick else 15):
         t0 = time.perf_counter()
         simulate(short, engine="compiled")
@@ -149,7 +151,8 @@ def _closed_loop(quick: bool) -> dict[str, Any]:
         t0 = time.perf_counter()
         r = simulate(full, engine="compiled")
         comp_full.append(time.perf_counter() - t0)
-    kernel_full = r.meta["wall_time_s"]
+        kernel.append(r.meta["wall_time_s"])
+    kernel_full = statistics.median(kernel)
     full_s = statistics.median(comp_full)
     return {
         "step_python_s": statistics.median(py),
@@ -157,6 +160,7 @@ def _closed_loop(quick: bool) -> dict[str, Any]:
         "step_compiled_s": full_s / ticks_full,
         "run_compiled_25s_s": full_s,
         "run_compiled_25s_kernel_s": kernel_full,
+        "step_compiled_kernel_s": kernel_full / ticks_full,
         "realtime_factor": full.duration_s / full_s,
         "first_call_in_process_s": first_call_s,
         "python_short_duration_s": short.duration_s,
@@ -174,15 +178,22 @@ _FRESH = (
 )
 
 
+def _fresh_process(env: dict[str, str] | None = None) -> dict[str, Any]:
+    p = subprocess.run(
+        [sys.executable, "-c", _FRESH], capture_output=True, text=True, check=True, env=env
+    )
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
 def _fresh_processes() -> list[dict[str, Any]]:
     """Two fresh interpreters, one after the other: import + first full run, cache use."""
-    out = []
-    for _ in range(2):
-        p = subprocess.run(
-            [sys.executable, "-c", _FRESH], capture_output=True, text=True, check=True
-        )
-        out.append(json.loads(p.stdout.strip().splitlines()[-1]))
-    return out
+    return [_fresh_process(), _fresh_process()]
+
+
+def _cold_process() -> dict[str, Any]:
+    """A fresh interpreter with an empty numba cache (NUMBA_CACHE_DIR): the compile time."""
+    with tempfile.TemporaryDirectory() as tmp:
+        return _fresh_process({**os.environ, "NUMBA_CACHE_DIR": tmp})
 
 
 def run_benchmarks(quick: bool = False, fresh: bool = True) -> dict[str, Any]:
@@ -200,6 +211,8 @@ def run_benchmarks(quick: bool = False, fresh: bool = True) -> dict[str, Any]:
     res.update(_closed_loop(quick))
     if fresh:
         res["fresh_processes"] = _fresh_processes()
+        if not quick:
+            res["cold_process"] = _cold_process()
     pin_s, step_c = res["kin_pinocchio_s"], res["step_compiled_s"]
     res["ratios"] = {
         "kin_numpy_over_compiled_loop": res["kin_numpy_s"] / res["kin_compiled_loop_s"],
@@ -238,6 +251,7 @@ def format_table(r: dict[str, Any]) -> str:
         ("ROV RK4 step: compiled loop", r["rov_compiled_loop_s"], None),
         (f"plant step, Python engine ({r['python_short_duration_s']:g} s run)", py_s, py_s),
         ("plant step, compiled engine (25 s line-contact)", r["step_compiled_s"], py_s),
+        ("  of which the tick loop kernel alone", r["step_compiled_kernel_s"], py_s),
     ]
     lines = [
         f"{'what (median per call)':<52}{'us':>10}{'x Pinocchio':>13}{'Python/this':>13}",
@@ -260,6 +274,11 @@ def format_table(r: dict[str, Any]) -> str:
         lines.append(
             f"fresh process {i + 1}: import + first 25 s run {f['s']:.2f} s, "
             f"cache hits {f['hits']}, compilations {f['misses']}"
+        )
+    if "cold_process" in r:
+        c = r["cold_process"]
+        lines.append(
+            f"fresh process, empty numba cache: {c['s']:.2f} s (compiles {c['misses']} entry)"
         )
     for k, ok in r["targets"].items():
         lines.append(f"target {k}: {'met' if ok else 'NOT met'}")

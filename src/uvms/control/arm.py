@@ -124,10 +124,13 @@ def limit_joint_rates(
     inf = np.isinf(u)
     any_inf = np.any(inf, axis=-1, keepdims=True)
     u = np.where(nan, 0.0, np.where(any_inf, np.where(inf, np.sign(u) * qd_max, 0.0), u))
-    ratio = np.max(np.abs(u) / qd_max, axis=-1, keepdims=True)
-    over = ratio > 1.0
-    u = np.where(over, u / np.where(over, ratio, 1.0), u)
-    u = np.clip(u, -qd_max, qd_max)  # the division may leave one ulp over
+    speed = np.abs(u)
+    scale = np.min(
+        np.where(speed > 0, qd_max / np.maximum(speed, 1e-300), np.inf), axis=-1, keepdims=True
+    )
+    over = scale < 1.0
+    u = np.where(over, u * np.where(over, scale, 1.0), u)
+    u = np.clip(u, -qd_max, qd_max)  # the product may leave one ulp over
     hi, lo = q + u * T > q_max, q + u * T < q_min
     u = np.where(hi, np.maximum(0.0, (q_max - q) / T), u)
     u = np.where(lo, np.minimum(0.0, (q_min - q) / T), u)

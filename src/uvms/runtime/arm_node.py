@@ -41,10 +41,12 @@ def hold_spec(spec):
     sel = np.array(spec.selection) > 0.5
     g = spec.position
     pos = ~sel
+
     def fill(v):  # noqa: E306
         v = np.array(v, dtype=float)
         v[sel] = max(v[pos]) if pos.any() else 0.0
         return tuple(v)
+
     return replace(spec, selection=(0.0, 0.0, 0.0),
                    position=Gains(fill(g.kp), fill(g.ki), fill(g.kd)))  # fmt: skip
 

@@ -73,6 +73,10 @@ def add_commands(sub, set_help: str) -> None:
     p.add_argument("--transport", choices=("zenoh", "udp"), default="zenoh",
                    help="zenoh (peer mode, default) or udp")  # fmt: skip
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
-    p.add_argument("--delay-ticks", type=int, default=None,
-                   help="plant ticks from a state to the use of its command (default 4)")
+    p.add_argument(
+        "--delay-ticks",
+        type=int,
+        default=None,
+        help="plant ticks from a state to the use of its command (default 4)",
+    )
     p.set_defaults(func=_up)

@@ -19,6 +19,7 @@ FAULT_CODES = {
     "FORCE_STALE": "force sample older than 3 arm periods: force axes hold position",
     "FORCE_NAN": "force sample not finite: force axes hold position",
     "FORCE_SATURATED": "force sample at the sensor's limit: force axes hold position",
+    "ARM_NONFINITE": "the arm law gave a non-finite command: not sent (the plant's watchdog acts)",
     "PEER_LOST_PLANT": "nothing from the plant for 3 periods",
     "PEER_LOST_ARM": "nothing from the arm for 3 periods",
     "PEER_LOST_VEHICLE": "nothing from the vehicle for 3 periods",

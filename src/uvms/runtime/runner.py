@@ -46,4 +46,7 @@ def run_node(name: str, cfg: RuntimeConfig) -> int:
         node.run()
     finally:
         node.tr.close()
+        if threading.current_thread() is threading.main_thread():  # files are complete:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)  # a late signal must not turn the
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)  # clean end into a kill
     return 0

@@ -70,8 +70,9 @@ def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
     _write_scenario(scenario, out / "scenario.toml", how)
     ports = free_ports(3)
     endpoints = {n: f"127.0.0.1:{p}" for n, p in zip(NODES, ports, strict=True)}
-    cfg = RuntimeConfig(scenario="scenario.toml", out="nodes", transport=transport,
-                        endpoints=endpoints)
+    cfg = RuntimeConfig(
+        scenario="scenario.toml", out="nodes", transport=transport, endpoints=endpoints
+    )
     if settings:
         cfg = replace(cfg, **settings)
     cfg_path = out / "runtime.toml"
@@ -92,7 +93,10 @@ def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
             log = open(nodes_dir / f"{name}.log", "w")  # noqa: SIM115
             procs[name] = subprocess.Popen(
                 [sys.executable, "-m", "uvms", "node", name, "--config", str(cfg_path)],
-                stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True,
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                env=env,
+                start_new_session=True,
             )
             log.close()
         pids = {n: p.pid for n, p in procs.items()}
@@ -101,9 +105,7 @@ def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
             on_start(pids)
         while procs["plant"].poll() is None and not all_dead(procs, ("arm", "vehicle")):
             time.sleep(0.05)
-        if procs["plant"].poll() is None:  # both controllers died: stop the plant too
-            procs["plant"].send_signal(signal.SIGTERM)
-        _reap(procs, grace_s=5.0)
+        _reap(procs, grace_s=5.0)  # the plant ends its run even when both others died
     finally:
         for s, h in old.items():
             signal.signal(s, h)
@@ -115,8 +117,10 @@ def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
     timing = merge_timing(nodes_dir, out / "timing.json", pids, exits)
     faults = merge_faults(nodes_dir, out / "faults.jsonl")
     finished = bool(timing["plant"].get("finished"))
-    reason = "" if finished else (
-        f"stopped by signal {signalled[0]}" if signalled else "the plant ended early"
+    reason = (
+        ""
+        if finished
+        else (f"stopped by signal {signalled[0]}" if signalled else "the plant ended early")
     )
     result = merge_rows(nodes_dir, setup, finished, reason)
     result.to_csv(out / "signals.csv")

@@ -15,7 +15,21 @@ import math
 from numba import njit
 
 from uvms.sim.compiled import layout as L
-from uvms.sim.compiled.linalg import add, cond3, cross, det3, dls3, mm, mtm, mtv, mv, skew, sub
+from uvms.sim.compiled.linalg import (
+    add,
+    cond3,
+    cross,
+    det3,
+    dls3,
+    dls3_s,
+    mm,
+    mtm,
+    mtv,
+    mv,
+    singular_extremes,
+    skew,
+    sub,
+)
 from uvms.sim.compiled.plant import R_wv, _mat, _vec
 from uvms.sim.compiled.zebra import fk_wrist, jacobian_wrist, quaternion_error, wrist_ik
 
@@ -157,11 +171,13 @@ def _wrist_command(fp, R_bp_d, qp0, qp1, qp2, q, J22, R_bp):
 def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
     """ArmController.step: writes u to s[S_U] and a fault to s[S_FAULT].
 
-    Returns (e_x_r, e_f_z, ori_err, dls, limited, cond, speed_scale). The protections are
+    Returns (e_x_r, e_f_z, ori_err, dls, limited, cond, speed_scale, |det J_p|). The protections are
     those of the Python controller: a measured force above arm.force_limit_n, a condition
-    number at arm.cond_stop, a non-finite task velocity or command latch a fault (u = 0);
-    above arm.cond_slow the command is slowed. The sensor model never reports a non-finite
-    frame, so the Python controller's frame gate has nothing to hold here.
+    number at arm.cond_stop, a singular Jacobian solved without damping (seen here as a
+    non-finite command with an infinite condition number), a non-finite task velocity or
+    command latch a fault (u = 0); above arm.cond_slow the command is slowed. The sensor
+    model never reports a non-finite frame, so the Python controller's frame gate has
+    nothing to hold here.
     """
     o = L.S_SOUT
     f_norm = math.sqrt(s[o] * s[o] + s[o + 1] * s[o + 1] + s[o + 2] * s[o + 2])
@@ -206,7 +222,7 @@ def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
     v_e_b = mtv(R_wb, sub(mv(R_wr, v_r), x_dot_ffv))
     if not (math.isfinite(v_e_b[0]) and math.isfinite(v_e_b[1]) and math.isfinite(v_e_b[2])):
         _stop(s, 4, 0.0)  # a diverging loop (or state)
-        return e_x_r, e_f_r[2], math.nan, False, False, math.nan, 0.0
+        return e_x_r, e_f_r[2], math.nan, False, False, math.nan, 0.0, manipulability(q, fp)
 
     J11, J21, J22 = jacobian_wrist(q, fp[L.P_L1], fp[L.P_L2])
     r_b = sub(x_be, x_bp)
@@ -219,7 +235,9 @@ def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
         J11[3] - SJ21[3], J11[4] - SJ21[4], J11[5] - SJ21[5],
         J11[6] - SJ21[6], J11[7] - SJ21[7], J11[8] - SJ21[8],
     )  # fmt: skip
-    cond = max(cond3(A), cond3(J22))
+    s_lo, s_hi = singular_extremes(A)
+    cond = max(s_hi / s_lo if s_lo > 0 else math.inf, cond3(J22))
+    w_manip = abs(det3(J11))
     SJ22 = mm(S_r, J22)
     qp0, qp1, qp2 = q[0], q[1], q[2]
     wrist_limited = False
@@ -229,7 +247,7 @@ def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
     for _ in range(2):
         u_o, reachable = _wrist_command(fp, R_bp_d, qp0, qp1, qp2, q, J22, R_bp)
         wrist_limited |= not reachable
-        u_p, d = dls3(A, add(v_e_b, mv(SJ22, u_o)), fp[L.P_DLS_S], fp[L.P_DLS_L])
+        u_p, d = dls3_s(A, add(v_e_b, mv(SJ22, u_o)), s_lo, fp[L.P_DLS_S], fp[L.P_DLS_L])
         qp0, qp1, qp2 = q[0] + u_p[0] * T, q[1] + u_p[1] * T, q[2] + u_p[2] * T
     dls = d
     tr_ = 0.0
@@ -240,30 +258,37 @@ def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
     finite = True
     for j in range(6):
         finite &= math.isfinite(u[j])
+    if not finite and cond == math.inf:  # an exactly singular Jacobian, no damping
+        _stop(s, 6, 0.0)
+        return e_x_r, e_f_r[2], ori, dls, True, math.inf, 0.0, w_manip
     if not finite:
         _stop(s, 5, 0.0)
-        return e_x_r, e_f_r[2], ori, dls, False, cond, 0.0
-    # condition_scale: slowed above cond_slow, stopped at cond_stop
+        return e_x_r, e_f_r[2], ori, dls, False, cond, 0.0, w_manip
+    # condition_scale: 1 up to cond_slow, linear down to min_scale at cond_stop, then 0
     c_slow, c_stop = fp[L.P_CSLOW], fp[L.P_CSTOP]
-    scale = 1.0
-    if not cond <= c_slow:
-        scale = 0.0 if not cond < c_stop else (c_stop - cond) / (c_stop - c_slow)
+    if cond <= c_slow:
+        scale = 1.0
+    elif not cond < c_stop:
+        scale = 0.0
+    else:
+        scale = 1.0 - (1.0 - fp[L.P_CMIN]) * (cond - c_slow) / (c_stop - c_slow)
     if scale == 0.0:
         _stop(s, 3, cond)
     if s[L.S_FAULT] != 0.0:
         for j in range(6):
             s[L.S_U + j] = 0.0
-        return e_x_r, e_f_r[2], ori, dls, True, cond, scale
-    # limit_joint_rates: speed limits (direction kept), then the position limits
+        return e_x_r, e_f_r[2], ori, dls, True, cond, scale, w_manip
+    # limit_joint_rates(q, u scale, qd_max scale): speed limits slowed alike, direction kept,
+    # then the position limits
     ratio = 0.0
     for j in range(6):
-        ratio = max(ratio, abs(u[j] * scale) / fp[L.P_QDMAX + j])
+        ratio = max(ratio, abs(u[j] * scale) / (fp[L.P_QDMAX + j] * scale))
     limited = ratio > 1.0
     for j in range(6):
         uj = u[j] * scale
         if limited:
             uj = uj / ratio
-        lim = fp[L.P_QDMAX + j]
+        lim = fp[L.P_QDMAX + j] * scale
         uj = min(max(uj, -lim), lim)
         qn = q[j] + uj * T
         if qn > fp[L.P_QMAX + j]:
@@ -274,7 +299,7 @@ def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
             uj = min(0.0, (fp[L.P_QMIN + j] - q[j]) / T)
         s[L.S_U + j] = uj
     limited |= wrist_limited
-    return e_x_r, e_f_r[2], ori, dls, limited, cond, scale
+    return e_x_r, e_f_r[2], ori, dls, limited, cond, scale, w_manip
 
 
 @njit(**_JIT)

@@ -9,6 +9,7 @@ returns the same :class:`uvms.sim.Result` as :func:`uvms.sim.simulate`.
 
 from __future__ import annotations
 
+import inspect
 import math
 import time
 from collections.abc import Callable
@@ -77,6 +78,7 @@ def _put(a: np.ndarray, at: int, values: object) -> None:
 
 def pack(s: Scenario, arm: ZebraZero | None = None, mounting: Mounting | None = None) -> dict:
     """The kernel's arrays and the Python-side numbers (q*, x_e0, w*) for scenario ``s``."""
+    from uvms.control.arm import condition_scale
     from uvms.control.vehicle import VehicleController
     from uvms.sim.simulate import _sensor_params, _state_bounds, build_surface, preferred_posture
     from uvms.tasks import task_from_spec
@@ -131,6 +133,10 @@ def pack(s: Scenario, arm: ZebraZero | None = None, mounting: Mounting | None = 
     for at, v in ((L.P_NTAU, n.tau_s), (L.P_VMAX, n.v_max), (L.P_OMAX, n.omega_max),
                   (L.P_AMAX, n.a_max), (L.P_ALMAX, n.alpha_max)):  # fmt: skip
         _put(fp, at, v)
+    _put(fp, L.P_NEXP, math.exp(-dt / n.tau_s))
+    _put(fp, L.P_NEXPM1, math.expm1(-dt / n.tau_s))
+    if sensor.time_constant > 0.0:
+        _put(fp, L.P_SA, math.exp(-1.0 / (sensor.sample_rate_hz * sensor.time_constant)))
     _put(fp, L.P_TJ, s.arm.joint_time_constant_s)
     _put(fp, L.P_X0, T_we0[:3, 3])
     _put(fp, L.P_R0, T_we0[:3, :3])
@@ -176,6 +182,7 @@ def pack(s: Scenario, arm: ZebraZero | None = None, mounting: Mounting | None = 
     _put(fp, L.P_FLIM, a.force_limit_n)
     _put(fp, L.P_CSLOW, a.cond_slow)
     _put(fp, L.P_CSTOP, a.cond_stop)
+    _put(fp, L.P_CMIN, inspect.signature(condition_scale).parameters["min_scale"].default)
     _put(fp, L.P_BOUNDS, _state_bounds(s.stability))
 
     ip = np.zeros(L.N_INT, dtype=np.int64)
@@ -275,6 +282,8 @@ def _stop_reason(sc: Scenario, s: np.ndarray) -> str:
     if code == 3:
         what = f"condition number {value:.3g} of the arm's Jacobian >= arm.cond_stop = "
         return f"singularity at t = {t:.3f} s: {what}{a.cond_stop:g}"
+    if code == 6:
+        return f"singularity at t = {t:.3f} s: the arm's Jacobian is singular"
     if code == 4:
         what = "the arm's task velocity is not finite (the control law diverged)"
         return f"unstable at t = {t:.3f} s: {what}"

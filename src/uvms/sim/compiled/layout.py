@@ -58,12 +58,17 @@ S_CNT = _s.take(3)  # counts: dls ticks, joint-limited ticks, sensor-saturated t
 S_ROW = _s.take()  # log rows written
 S_STOP = _s.take()  # 0 running; 1 an arm fault (code in S_FAULT); 2 the state diverged
 S_T_STOP = _s.take()  # time of the stop (s)
-S_FAULT = _s.take()  # arm fault: 0 none, 1 force limit, 3 singularity, 4 v_e_b, 5 u not finite
+S_FAULT = _s.take()  # 0 none, 1 force limit, 3 cond_stop, 4 v_e_b, 5 u not finite, 6 singular
 S_FAULT_VAL = _s.take()  # the number the fault's message quotes (force N, condition number)
 S_DIV_I = _s.take()  # which checked quantity diverged (index of simulate._CHECKED)
 S_DIV_PEAK = _s.take()  # its largest magnitude
 S_K = _s.take()  # next plant tick to run
 S_INIT = _s.take()  # 1 once the initial state is set
+S_SPHI = _s.take()  # sin and cos of the heading at the last measure (reused, same input)
+S_CPHI = _s.take()
+S_SM = _s.take()  # the sensor's last sample count m (-1: none) and its a^m, gain
+S_SAM = _s.take()
+S_SGAIN = _s.take()
 N_STATE = _s.n
 
 # -- float parameters fp ------------------------------------------------------------------
@@ -135,6 +140,10 @@ P_Q0 = _f.take(6)
 P_FLIM = _f.take()  # arm.force_limit_n
 P_CSLOW = _f.take()  # arm.cond_slow
 P_CSTOP = _f.take()  # arm.cond_stop
+P_NEXP = _f.take()  # exp(-dt / tau_s) of the Nomad's lag (its unsaturated step)
+P_NEXPM1 = _f.take()  # expm1(-dt / tau_s)
+P_SA = _f.take()  # exp(-1 / (rate T)) of the sensor's filter (T > 0)
+P_CMIN = _f.take()  # the speed factor at cond_stop (control.arm.condition_scale)
 P_BOUNDS = _f.take(12)  # the stability bounds of the checked quantities
 N_FLOAT = _f.n
 

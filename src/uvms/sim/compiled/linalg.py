@@ -31,6 +31,7 @@ __all__ = [
     "singular_extremes",
     "cond3",
     "dls3",
+    "dls3_s",
 ]
 
 _JIT = {"cache": True, "fastmath": False, "nogil": True}
@@ -213,8 +214,13 @@ def dls3(A, b, sigma_min, lambda_max):
     """
     if sigma_min == 0.0:
         return solve3(A, b), False
-    s = sigma_min3(A)
-    if s >= sigma_min:
+    return dls3_s(A, b, sigma_min3(A), sigma_min, lambda_max)
+
+
+@njit(**_JIT)
+def dls3_s(A, b, s, sigma_min, lambda_max):
+    """:func:`dls3` with A's smallest singular value ``s`` already known."""
+    if s >= sigma_min or sigma_min == 0.0:
         return solve3(A, b), False
     lam2 = lambda_max**2 * (1.0 - (s / sigma_min) ** 2)
     G = mmt(A, A)

@@ -12,13 +12,7 @@ from __future__ import annotations
 from numba import njit
 
 from uvms.sim.compiled import layout as L
-from uvms.sim.compiled.control import (
-    arm_step,
-    force_reference,
-    manipulability,
-    task_reference,
-    vehicle_step,
-)
+from uvms.sim.compiled.control import arm_step, force_reference, task_reference, vehicle_step
 from uvms.sim.compiled.plant import measure, plant_step
 
 __all__ = ["run_ticks", "initial_state"]
@@ -38,6 +32,7 @@ def initial_state(s, fp, ip, pushes, noise):
         s[L.S_ETAD + j] = 0.0
         s[L.S_NU + j] = 0.0
     s[L.S_SNI] = 0.0
+    s[L.S_SM] = -1.0
     measure(s, fp, ip, pushes, noise, 0.0, True)
     s[L.S_JLIM] = 0.0
     s[L.S_MU] = 0.0
@@ -56,7 +51,7 @@ def initial_state(s, fp, ip, pushes, noise):
 
 
 @njit(**_JIT)
-def _log_row(s, fp, log, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale):
+def _log_row(s, log, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale, w):
     r = int(s[L.S_ROW])
     row = log[r]
     row[0] = t
@@ -82,7 +77,7 @@ def _log_row(s, fp, log, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, co
     row[32] = ori
     row[36] = s[L.S_DELTA]
     row[49] = s[L.S_TAUE6 + 5]
-    row[53] = manipulability(s[L.S_Q : L.S_Q + 6], fp)
+    row[53] = w  # |det J_p| at this tick's q (6.3)
     row[54] = s[L.S_MU]
     row[55] = s[L.S_MOVING]
     row[56] = 1.0 if dls else 0.0
@@ -107,8 +102,26 @@ def _peak(s, o, n):
 
 
 @njit(**_JIT)
+def _within(s, o, n, bound):
+    ok = True
+    for j in range(n):
+        ok &= abs(s[o + j]) <= bound  # False for NaN
+    return ok
+
+
+@njit(**_JIT)
 def _diverged(s, fp):
     """simulate._diverged: the first checked quantity past its bound (or not finite)."""
+    b = L.P_BOUNDS
+    if (
+        _within(s, L.S_Q, 6, fp[b]) and _within(s, L.S_QD, 6, fp[b + 1])
+        and _within(s, L.S_ETA, 2, fp[b + 2]) and _within(s, L.S_ETA + 2, 1, fp[b + 3])
+        and _within(s, L.S_ETAD, 3, fp[b + 4]) and _within(s, L.S_NU, 3, fp[b + 5])
+        and _within(s, L.S_XR, 3, fp[b + 6]) and _within(s, L.S_SOUT, 6, fp[b + 7])
+        and _within(s, L.S_TAUE6, 6, fp[b + 8]) and _within(s, L.S_VTAU, 3, fp[b + 9])
+        and _within(s, L.S_FW, 3, fp[b + 10]) and _within(s, L.S_PUSH, 3, fp[b + 11])
+    ):  # fmt: skip
+        return False
     checked = (
         (L.S_Q, 6), (L.S_QD, 6), (L.S_ETA, 2), (L.S_ETA + 2, 1), (L.S_ETAD, 3), (L.S_NU, 3),
         (L.S_XR, 3), (L.S_SOUT, 6), (L.S_TAUE6, 6), (L.S_VTAU, 3), (L.S_FW, 3), (L.S_PUSH, 3),
@@ -116,7 +129,7 @@ def _diverged(s, fp):
     for i in range(12):
         o, n = checked[i]
         peak = _peak(s, o, n)
-        if not peak <= fp[L.P_BOUNDS + i]:
+        if not peak <= fp[b + i]:
             s[L.S_DIV_I] = i
             s[L.S_DIV_PEAK] = peak
             return True
@@ -151,7 +164,7 @@ def run_ticks(s, fp, ip, pushes, noise, log, k_stop):
                 vehicle_step(s, fp, ip, ref_x, ref_R)
             if arm_tick:
                 f_d, f_d_dot = force_reference(fp, t)
-                e_x_r, e_f_z, ori, dls, lim, cond, scale = arm_step(
+                e_x_r, e_f_z, ori, dls, lim, cond, scale, w_manip = arm_step(
                     s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot
                 )
                 limited = lim or s[L.S_LSL] != 0.0
@@ -163,7 +176,20 @@ def run_ticks(s, fp, ip, pushes, noise, log, k_stop):
                 s[L.S_CNT + 1] += 1.0 if limited else 0.0
                 s[L.S_CNT + 2] += 1.0 if sat else 0.0
                 _log_row(
-                    s, fp, log, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale
+                    s,
+                    log,
+                    t,
+                    ref_x,
+                    e_x_r,
+                    e_f_z,
+                    ori,
+                    f_d,
+                    dls,
+                    limited,
+                    sat,
+                    cond,
+                    scale,
+                    w_manip,
                 )
                 if s[L.S_FAULT] != 0.0:  # latched by the controller, which commanded u = 0
                     s[L.S_STOP] = 1.0

@@ -67,7 +67,7 @@ def _rk4_nu(fp, nu, tau, dt):
 
 
 @njit(**_JIT)
-def _lag2(w0, w1, c0, c1, tau, a_max, dt):
+def _lag2(w0, w1, c0, c1, tau, a_max, dt, e_dt, em1_dt):
     """Exact step of the planar lag (nomad._lag_exact): (w0', w1', dx0, dx1)."""
     d0, d1 = c0 - w0, c1 - w1
     e0 = math.sqrt(d0 * d0 + d1 * d1)
@@ -84,13 +84,17 @@ def _lag2(w0, w1, c0, c1, tau, a_max, dt):
             return c0 - e1 * d0, c1 - e1 * d1, c0 * dt - g * d0, c1 * dt - g * d1
         integral = e0 * t1 - 0.5 * a_max * t1 * t1
         rest, e_start = dt - t1, e_knee
-    e_end = e_start * math.exp(-rest / tau)
-    integral += e_start * tau * -math.expm1(-rest / tau)
+    if rest == dt:  # the common case: exp(-dt / tau) and expm1 precomputed, same values
+        e_end = e_start * e_dt
+        integral += e_start * tau * -em1_dt
+    else:
+        e_end = e_start * math.exp(-rest / tau)
+        integral += e_start * tau * -math.expm1(-rest / tau)
     return c0 - e_end * d0, c1 - e_end * d1, c0 * dt - integral * d0, c1 * dt - integral * d1
 
 
 @njit(**_JIT)
-def _lag1(w0, c0, tau, a_max, dt):
+def _lag1(w0, c0, tau, a_max, dt, e_dt, em1_dt):
     """Exact step of the yaw-rate lag: (w', dx)."""
     d0 = c0 - w0
     e0 = math.sqrt(d0 * d0)
@@ -106,8 +110,12 @@ def _lag1(w0, c0, tau, a_max, dt):
             return c0 - e1 * d0, c0 * dt - (e0 * dt - 0.5 * a_max * dt * dt) * d0
         integral = e0 * t1 - 0.5 * a_max * t1 * t1
         rest, e_start = dt - t1, e_knee
-    e_end = e_start * math.exp(-rest / tau)
-    integral += e_start * tau * -math.expm1(-rest / tau)
+    if rest == dt:  # the common case: exp(-dt / tau) and expm1 precomputed, same values
+        e_end = e_start * e_dt
+        integral += e_start * tau * -em1_dt
+    else:
+        e_end = e_start * math.exp(-rest / tau)
+        integral += e_start * tau * -math.expm1(-rest / tau)
     return c0 - e_end * d0, c0 * dt - integral * d0
 
 
@@ -123,8 +131,9 @@ def _nomad_step(s, fp, cmd, dt):
     c2 = min(max(c2, -fp[L.P_OMAX]), fp[L.P_OMAX])
     tau = fp[L.P_NTAU]
     e = L.S_ETAD
-    w0, w1, dx0, dx1 = _lag2(s[e], s[e + 1], c0, c1, tau, fp[L.P_AMAX], dt)
-    w2, dx2 = _lag1(s[e + 2], c2, tau, fp[L.P_ALMAX], dt)
+    ed, em1 = fp[L.P_NEXP], fp[L.P_NEXPM1]
+    w0, w1, dx0, dx1 = _lag2(s[e], s[e + 1], c0, c1, tau, fp[L.P_AMAX], dt, ed, em1)
+    w2, dx2 = _lag1(s[e + 2], c2, tau, fp[L.P_ALMAX], dt, ed, em1)
     s[L.S_ETA] += dx0
     s[L.S_ETA + 1] += dx1
     s[L.S_ETA + 2] += dx2
@@ -204,9 +213,13 @@ def _sensor(s, fp, w, t, noise):
     T = fp[L.P_STC]
     a_m, gain = 1.0, 1.0
     if T > 0.0:
-        a = math.exp(-1.0 / (rate * T))
-        a_m = a**m
-        gain = math.sqrt((1.0 - a) * (1.0 - a_m * a_m) / (1.0 + a))
+        if m != s[L.S_SM]:  # a^m and the noise gain depend on m alone: keep the last ones
+            a = fp[L.P_SA]
+            am = a**m
+            s[L.S_SAM] = am
+            s[L.S_SGAIN] = math.sqrt((1.0 - a) * (1.0 - am * am) / (1.0 + a))
+            s[L.S_SM] = m
+        a_m, gain = s[L.S_SAM], s[L.S_SGAIN]
     for sweep in range(2):  # first check that no axis overflows, then commit
         for j in range(6):
             n = noise[i, j] if i < noise.shape[0] else 0.0
@@ -237,7 +250,9 @@ def measure(s, fp, ip, pushes, noise, t, first):
     x_be = (R_bp[2] * L3 + x_bp[0], R_bp[5] * L3 + x_bp[1], R_bp[8] * L3 + x_bp[2])
     R_vb = _mat(fp, L.P_RVB)
     x_b_v = _vec(fp, L.P_XBV)
-    Rw = R_wv(s[L.S_ETA + 2])
+    sp, cp = math.sin(s[L.S_ETA + 2]), math.cos(s[L.S_ETA + 2])
+    s[L.S_SPHI], s[L.S_CPHI] = sp, cp
+    Rw = (sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0)  # R_wv (D.1)
     x_v = (s[L.S_ETA], s[L.S_ETA + 1], 0.0)
     R_wb = mm(Rw, R_vb)
     x_b_w = add(x_v, mv(Rw, x_b_v))
@@ -293,6 +308,7 @@ def plant_step(s, fp, ip, pushes, noise, t_next):
     tau = (s[L.S_VTAU] + s[e], s[L.S_VTAU + 1] + s[e + 1], s[L.S_VTAU + 2] + s[e + 5])
     nu = _rk4_nu(fp, _vec(s, L.S_NU), tau, dt)
     s[L.S_NU], s[L.S_NU + 1], s[L.S_NU + 2] = nu
-    cmd = mv(R_wv(s[L.S_ETA + 2]), nu)  # fig. 3.5
+    sp, cp = s[L.S_SPHI], s[L.S_CPHI]  # R_wv of the heading now, from the last measure
+    cmd = mv((sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0), nu)  # fig. 3.5
     _nomad_step(s, fp, cmd, dt)
     measure(s, fp, ip, pushes, noise, t_next, False)

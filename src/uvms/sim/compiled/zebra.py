@@ -132,14 +132,15 @@ def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
     two_pi = 2 * math.pi
     for c in range(n_cand):
         c4, c5, c6 = (a4, a5, a6) if c == 0 else (b4, b5, b6)
+        if not (c5 >= lo5 - tol and c5 <= hi5 + tol):
+            continue
         for k4 in range(-2, 3):
+            x4 = c4 + two_pi * k4
+            if not (x4 >= lo4 - tol and x4 <= hi4 + tol):
+                continue
             for k6 in range(-2, 3):
-                x4 = c4 + two_pi * k4
                 x6 = c6 + two_pi * k6
-                if (
-                    x4 >= lo4 - tol and c5 >= lo5 - tol and x6 >= lo6 - tol
-                    and x4 <= hi4 + tol and c5 <= hi5 + tol and x6 <= hi6 + tol
-                ):  # fmt: skip
+                if x6 >= lo6 - tol and x6 <= hi6 + tol:
                     e4, e5, e6 = x4 - p4, c5 - p5, x6 - p6
                     dist = math.sqrt(e4 * e4 + e5 * e5 + e6 * e6)
                     if dist < best_d:

@@ -1,0 +1,24 @@
+"""``uvms node`` and ``uvms up``: bad input exits 2 with one line naming the problem."""
+
+from __future__ import annotations
+
+import pytest
+
+from uvms.cli import main
+
+
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["up", "no-such-scenario", "--out", "{tmp}/o"], "no-such-scenario"),
+        (["up", "line-contact", "--out", "{tmp}/o", "--set", "q0_deg=[0,0,0,0,0,0,0]"], "q0_deg"),
+        (["node", "arm", "--config", "{tmp}/missing.toml"], "missing.toml"),
+        (["node", "plant", "--config", "{tmp}/bad.toml"], "runtime.transport"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(tmp_path, capsys, argv, needle):
+    (tmp_path / "bad.toml").write_text('[runtime]\nscenario = "s.toml"\ntransport = "tcp"\n')
+    code = main([a.replace("{tmp}", str(tmp_path)) for a in argv])
+    err = capsys.readouterr().err.strip()
+    assert code == 2
+    assert len(err.splitlines()) == 1 and needle in err and "Traceback" not in err
