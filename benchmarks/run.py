@@ -1,6 +1,6 @@
 """Run the uvms benchmarks: the same code as ``uvms bench`` (src/uvms/bench/bench.py).
 
-    .venv/bin/python benchmarks/run.py [--out FILE.json] [--quick] [--no-fresh]
+.venv/bin/python benchmarks/run.py [--out FILE.json] [--quick] [--no-fresh]
 """
 
 from __future__ import annotations

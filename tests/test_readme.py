@@ -20,3 +20,18 @@ def test_readme_python_examples_print_their_comments():
             exec(compile(code, str(README), "exec"), {})
         printed = [line.strip() for line in out.getvalue().splitlines()]
         assert printed == expected
+
+
+def test_readme_command_lines_parse():
+    """Every `uvms ...` line of the README's text blocks is a valid command line."""
+    import shlex
+
+    from uvms.cli import build_parser
+
+    blocks = re.findall(r"```text\n(.*?)```", README.read_text(), flags=re.S)
+    lines = "\n".join(blocks).replace("\\\n", " ").splitlines()
+    commands = [shlex.split(line, comments=True) for line in lines if line.startswith("uvms ")]
+    assert len(commands) >= 10
+    for argv in commands:
+        args = build_parser().parse_args(argv[1:])
+        assert callable(args.func), argv

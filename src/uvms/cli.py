@@ -78,12 +78,23 @@ def _load(name_or_path: str, assignments: Sequence[str]) -> Scenario:
         raise UsageError(str(exc)) from None
 
 
-def _simulate(scenario: Scenario, source: str) -> Any:
+def _simulate(scenario: Scenario, source: str, engine: str = "auto") -> Any:
     from uvms.sim import simulate
+    from uvms.sim.compiled import kernels_cached, resolve_engine
 
+    try:
+        engine = resolve_engine(engine, scenario)
+    except ValueError as exc:
+        raise UsageError(f"--engine: {exc}") from None
+    if engine == "compiled" and not kernels_cached():
+        print(
+            "uvms: compiling the simulation kernels (first run only, about 20 s) ...",
+            file=sys.stderr,
+            flush=True,
+        )
     progress = Progress(scenario.name, scenario.duration_s, sys.stderr)
     try:
-        return simulate(scenario, progress=progress)
+        return simulate(scenario, progress=progress, engine=engine)
     except ValueError as exc:  # the simulator's own checks of the scenario (q0 in limits ...)
         raise UsageError(f"{source}: {exc}") from None
     finally:
@@ -237,7 +248,7 @@ def _run(args: argparse.Namespace) -> int:
     with _Output(args.out, args.force, how) as output:
         out = output.out
         written = [_write_scenario(scenario, out / "scenario.toml", how)]
-        result = _simulate(scenario, args.scenario)
+        result = _simulate(scenario, args.scenario, args.engine)
         written.insert(0, result.to_csv(out / "signals.csv"))
         from uvms.viz import write_replay
 
@@ -277,7 +288,7 @@ def _reproduce(args: argparse.Namespace) -> int:
             run_dir.mkdir(parents=True, exist_ok=True)
             how = " ".join(["uvms reproduce --only", name] + [f"--set {a}" for a in args.set])
             _write_scenario(scenario, run_dir / "scenario.toml", how)
-            results[name] = _simulate(scenario, name)
+            results[name] = _simulate(scenario, name, args.engine)
             csv_path = results[name].to_csv(run_dir / "signals.csv")
             print(f"{name}: {len(results[name].data)} rows, wrote {csv_path}")
             stopped |= _stopped(name, results[name])
@@ -377,12 +388,18 @@ def build_parser() -> argparse.ArgumentParser:
         "arm.orientation=quaternion, pushes.0.t_start_s=3 (repeatable)"
     )
     force_help = "write into a non-empty --out (replacing the files of an earlier run)"
+    engines = ("auto", "compiled", "python")
+    engine_help = (
+        "auto (default): the compiled numba loop where the scenario allows, else python; "
+        "python: the readable reference loop"
+    )
     p = sub.add_parser("run", help="run one scenario: signals.csv, scenario.toml, figures")
     p.add_argument("scenario", help=f"a built-in ({', '.join(builtin_names())}) or a .toml file")
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     p.add_argument("--force", action="store_true", help=force_help)
+    p.add_argument("--engine", choices=engines, default="auto", help=engine_help)
     p.set_defaults(func=_run)
 
     p = sub.add_parser("reproduce", help="run the thesis's five cases and write the report")
@@ -392,6 +409,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
     p.add_argument("--force", action="store_true", help=force_help)
+    p.add_argument("--engine", choices=engines, default="auto", help=engine_help)
     p.set_defaults(func=_reproduce)
     # commands of the runtime, the benchmarks and the sweeps live beside their code
     import importlib

@@ -216,7 +216,9 @@ def test_a_junk_flood_does_not_crash_a_node(tmp_path, transport):
     assert isinstance(arm["overruns"], int)  # reported
     # bounded: the arm still answered most states, and nothing junk was ever applied
     assert np.isfinite(up.result["u1"]).mean() > 0.5
-    assert not [e for e in up.faults if e["code"].startswith("FORCE_")]
+    # no junk was ever taken for a force sample (FORCE_STALE may come: the flood can crowd
+    # real samples out of the queues, and then the arm holds, as it should)
+    assert not [e for e in up.faults if e["code"] in ("FORCE_NAN", "FORCE_SATURATED")]
     print(
         f"\n{transport} flood: {len(sent)} sent, {dropped} dropped by the arm "
         f"({arm['packets_dropped']}), arm overruns {arm['overruns']}, "

@@ -74,3 +74,21 @@ def test_config_round_trip_and_errors(tmp_path):
         p.write_text(text)
         with pytest.raises(ValueError, match=field):
             load_config(p)
+
+
+def test_send_reset_reaches_the_nodes_as_the_tool():
+    from uvms.runtime.messages import NODE_IDS, Decoder, FaultReset
+    from uvms.runtime.tool import send_reset
+
+    ports = free_ports(3)
+    eps = {n: f"127.0.0.1:{p}" for n, p in zip(("plant", "arm", "vehicle"), ports, strict=True)}
+    cfg = RuntimeConfig(scenario="s", transport="udp", endpoints=eps)
+    plant = make_transport("udp", "plant", cfg.endpoints)
+    try:
+        send_reset(cfg, "ARM_CMD_LATCHED", repeat=2, gap_s=0.0)
+        got = [Decoder().decode(d) for d in _recv_all(plant, n=2)]
+    finally:
+        plant.close()
+    assert len(got) == 2
+    h, msg = got[0]
+    assert h.node == NODE_IDS["tool"] and msg == FaultReset("ARM_CMD_LATCHED")

@@ -12,20 +12,20 @@ __all__ = ["add_commands"]
 def _node(args: argparse.Namespace) -> int:
     from uvms.cli import UsageError
     from uvms.runtime.config import load_config
-    from uvms.runtime.runner import make_node, run_node  # noqa: F401
+    from uvms.runtime.runner import make_node, run_node
 
     try:
         cfg = load_config(args.config)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
-    try:
-        return run_node(args.name, cfg)
-    except ValueError as exc:
-        raise UsageError(f"{args.config}: {exc}") from None
+        node = make_node(args.name, cfg)
+    except ValueError as exc:  # the file, the scenario it names, or the node's setup
+        raise UsageError(f"{args.config}: {exc}" if str(args.config) not in str(exc)
+                         else str(exc)) from None  # fmt: skip
+    return run_node(node, cfg)
 
 
 def _up(args: argparse.Namespace) -> int:
     from uvms.cli import UsageError, _load
+    from uvms.runtime.setup import build_setup
     from uvms.runtime.supervisor import run_up
 
     scenario = _load(args.scenario, args.set)
@@ -33,9 +33,12 @@ def _up(args: argparse.Namespace) -> int:
                    + [f"--set {a}" for a in args.set])  # fmt: skip
     settings = {"command_delay_ticks": args.delay_ticks} if args.delay_ticks is not None else {}
     try:
-        up = run_up(scenario, Path(args.out), args.transport, how, settings)
+        build_setup(scenario)  # the checks simulate makes (q0 within the limits ...)
+        if args.delay_ticks is not None and args.delay_ticks < 0:
+            raise ValueError(f"--delay-ticks: expected an integer >= 0, got {args.delay_ticks}")
     except ValueError as exc:
         raise UsageError(f"{args.scenario}: {exc}") from None
+    up = run_up(scenario, Path(args.out), args.transport, how, settings)
     r = up.result
     print(f"{scenario.name}: {len(r.data)} rows over {args.transport}")
     for node, d in up.timing.items():

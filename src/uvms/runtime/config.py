@@ -44,6 +44,9 @@ class RuntimeConfig:
     after which a peer is lost. force_stale_periods, force_recover_periods: force-sample
     checks. wait_peers_s: how long a node waits for the others at start. max_lag_s: the
     plant re-phases when it falls further behind than this. wake_s: the plant's sleep.
+    nice: the scheduling priority each node asks for (-20 .. 19; lower runs first, as a
+    real-time node should on a shared machine); where the system refuses it, the node runs
+    at its inherited priority and timing.json says so.
     """
 
     scenario: str
@@ -60,6 +63,7 @@ class RuntimeConfig:
     wait_peers_s: float = 60.0
     max_lag_s: float = 0.05
     wake_s: float = 0.001
+    nice: int = -10
 
     def __post_init__(self) -> None:
         if self.transport not in ("zenoh", "udp"):
@@ -73,7 +77,10 @@ class RuntimeConfig:
         object.__setattr__(self, "endpoints", eps)
         for f in fields(self):
             v = getattr(self, f.name)
-            if f.type == "int" and (not isinstance(v, int) or v < 0):
+            if f.name == "nice":
+                if not isinstance(v, int) or not -20 <= v <= 19:
+                    raise ValueError(f"runtime.nice: expected an integer in -20..19, got {v!r}")
+            elif f.type == "int" and (not isinstance(v, int) or v < 0):
                 raise ValueError(f"runtime.{f.name}: expected an integer >= 0, got {v!r}")
             if f.type == "float" and (not isinstance(v, int | float) or not v > 0):
                 raise ValueError(f"runtime.{f.name}: expected a number > 0, got {v!r}")

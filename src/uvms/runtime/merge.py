@@ -21,7 +21,7 @@ from uvms.sim.result import SIGNALS, Result
 __all__ = ["merge_rows", "merge_faults", "merge_timing"]
 
 
-def _cols(names, data, prefix_ok=True):
+def _cols(names, data):
     return {n: data[:, i] for i, n in enumerate(names)}
 
 

@@ -74,14 +74,19 @@ class Node:
     def _send_fault(self, code: str, active: bool, text: str) -> None:
         self.send(Fault(code, active, text))
 
+    max_per_poll = 256  # a flood cannot hold the loop: the rest waits for the next wake
+
     def poll(self, timeout_s: float = 0.0) -> None:
-        """Receive everything waiting (the first up to timeout_s) and hand it to on_message."""
+        """Receive what is waiting (the first up to timeout_s, at most ``max_per_poll``) and
+        hand each valid message on."""
         data = self.tr.recv(timeout_s)
+        n = 0
         while data is not None:
             got = self.dec.decode(data)
             if got is not None:
                 self._dispatch(*got)
-            data = self.tr.recv(0.0)
+            n += 1
+            data = self.tr.recv(0.0) if n < self.max_per_poll else None
 
     def _dispatch(self, h, msg) -> None:
         peer = NODE_NAMES[h.node]
@@ -130,8 +135,8 @@ class Node:
         if now_ns >= self.hb_next_ns:
             self.send(Heartbeat(self.hb_state))
             self.hb_next_ns += self.T_ns
-            if now_ns >= self.hb_next_ns:  # fell behind: re-phase, no burst
-                self.hb_next_ns = now_ns + self.T_ns
+            if now_ns >= self.hb_next_ns:  # fell behind: skip the missed beats, keep the grid
+                self.hb_next_ns += ((now_ns - self.hb_next_ns) // self.T_ns + 1) * self.T_ns
 
     def wait_for_peers(self) -> None:
         """Heartbeat until every peer has been heard (``wait_peers_s``), else RuntimeError."""
@@ -157,6 +162,7 @@ class Node:
             "node": self.name,
             "pid": os.getpid(),
             "transport": self.cfg.transport,
+            "nice": getattr(self, "nice", None),
             **self.stats.summary(),
             "packets_accepted": self.dec.accepted,
             "packets_dropped": dict(self.dec.drops),

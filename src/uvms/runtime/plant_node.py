@@ -2,12 +2,13 @@
 stepped every plant tick (1 ms) in real time, in catch-up batches on absolute deadlines.
 
 Tick k+1 is due at ``epoch + (k+1) dt``; each wake steps every tick that is due, then sleeps to
-the next. Further behind than ``max_lag_s``, the plant re-phases (moves its epoch, counts it,
-notes DEADLINE_OVERRUN) instead of bursting. Every arm period it publishes WrenchStamped,
+the next point of its wake grid (``wake_s``, whole ticks, absolute). Further behind than
+``max_lag_s``, the plant re-phases (moves its epoch, counts it, notes DEADLINE_OVERRUN)
+instead of bursting. Every arm period it publishes WrenchStamped,
 Odometry and JointState of the state at that tick and writes its log row.
 
 Commands: the arm's joint velocity computed from the state of tick k is used from tick
-``k + command_delay_ticks`` (earlier if it is late: on arrival), the vehicle's body velocity
+``k + command_delay_ticks`` (or on arrival, if it comes later), the vehicle's body velocity
 likewise, through the watchdogs of :mod:`uvms.runtime.watchdog`. Unlike :class:`Plant.step`,
 the ROV emulation runs in the vehicle node (as on the thesis's lower computer): the Nomad
 follows the commanded nu (fig. 3.5).
@@ -19,6 +20,7 @@ import numpy as np
 
 from uvms.contact.reaction import planar_wrench
 from uvms.frames import R_wv
+from uvms.runtime.clock import LoopStats
 from uvms.runtime.messages import (
     Heartbeat,
     JointState,
@@ -100,6 +102,7 @@ class PlantNode(Node):
         self.finished = False
         self.epoch_ns: int | None = None
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", PLANT_COLUMNS)
+        self.stats = LoopStats(setup.dt)  # per tick; an overrun: a tick over a period late
 
     def on_message(self, h, msg) -> None:
         if h.type == MsgType.ARM_CMD:
@@ -211,8 +214,9 @@ class PlantNode(Node):
         if self.k >= s.n_ticks:
             self.finished = True
             return
-        nxt = self.epoch_ns + (self.k + 1) * dt_ns
-        self.clock.sleep_until(max(nxt, now + round(self.cfg.wake_s * 1e9) // 2))
+        # wake on an absolute grid of wake_s (whole ticks): no drift, no forced minimum sleep
+        w = max(1, round(self.cfg.wake_s / s.dt))
+        self.clock.sleep_until(self.epoch_ns + (self.k // w + 1) * w * dt_ns)
 
     def run(self) -> None:
         try:

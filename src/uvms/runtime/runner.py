@@ -6,6 +6,7 @@ rows, faults and timing files, and returns 0.
 
 from __future__ import annotations
 
+import os
 import signal
 import threading
 from pathlib import Path
@@ -32,21 +33,26 @@ def make_node(name: str, cfg: RuntimeConfig, transport=None, clock=None):
     return NODE_CLASSES[name](cfg, setup, tr, clock, Path(cfg.out) / name)
 
 
-def run_node(name: str, cfg: RuntimeConfig) -> int:
-    """Run node ``name`` to the end of the run (or a signal); exit status 0, 1 on error."""
-    node = make_node(name, cfg)
+def run_node(node, cfg: RuntimeConfig) -> int:
+    """Run ``node`` (from :func:`make_node`) to the end of the run or a signal; returns 0."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, 0, cfg.nice)
+    except (PermissionError, OSError):  # not allowed here: keep the inherited priority
+        pass
+    node.nice = os.getpriority(os.PRIO_PROCESS, 0)
 
     def stop(signum, frame):
         node.stop = True
 
-    if threading.current_thread() is threading.main_thread():
+    main = threading.current_thread() is threading.main_thread()
+    if main:
         signal.signal(signal.SIGINT, stop)
         signal.signal(signal.SIGTERM, stop)
     try:
         node.run()
     finally:
         node.tr.close()
-        if threading.current_thread() is threading.main_thread():  # files are complete:
-            signal.signal(signal.SIGINT, signal.SIG_IGN)  # a late signal must not turn the
-            signal.signal(signal.SIGTERM, signal.SIG_IGN)  # clean end into a kill
+        if main:  # the files are complete: a late signal must not turn the end into a kill
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
     return 0

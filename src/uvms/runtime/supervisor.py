@@ -50,6 +50,8 @@ def free_ports(n: int, host: str = "127.0.0.1") -> list[int]:
 
 
 class UpResult:
+    """What ``run_up`` leaves: the joined Result, timing and faults, exit codes, signals."""
+
     def __init__(self, result, timing, faults, exits, signalled) -> None:
         self.result, self.timing, self.faults = result, timing, faults
         self.exits, self.signalled = exits, signalled
@@ -104,8 +106,11 @@ def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
         if on_start is not None:
             on_start(pids)
         while procs["plant"].poll() is None and not all_dead(procs, ("arm", "vehicle")):
+            if any(p.poll() is not None and p.poll() > 0 for p in procs.values()):
+                break  # a node failed (not killed): nothing sensible can follow
             time.sleep(0.05)
-        _reap(procs, grace_s=5.0)  # the plant ends its run even when both others died
+        failed = any(p.poll() is not None and p.poll() > 0 for p in procs.values())
+        _reap(procs, grace_s=0.0 if failed else 5.0)  # else the plant ends its run alone
     finally:
         for s, h in old.items():
             signal.signal(s, h)

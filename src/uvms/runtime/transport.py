@@ -54,7 +54,7 @@ class UdpTransport:
         self.node = node
         self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
-        self.sock.bind(tuple(endpoints[node]))
+        self.sock.bind(tuple(endpoints[node]) if node in endpoints else ("0.0.0.0", 0))
         self.sock.setblocking(False)
         self.routes = {
             t: [tuple(endpoints[n]) for n, subs in SUBSCRIPTIONS.items()
@@ -104,7 +104,8 @@ class ZenohTransport:
         conf.insert_json5("mode", '"peer"')
         conf.insert_json5("scouting/multicast/enabled", "false")
         conf.insert_json5("scouting/gossip/enabled", "false")
-        conf.insert_json5("listen/endpoints", json.dumps([ep(endpoints[node])]))
+        listen = [ep(endpoints[node])] if node in endpoints else []  # a tool only connects
+        conf.insert_json5("listen/endpoints", json.dumps(listen))
         others = [ep(hp) for n, hp in endpoints.items() if n != node]
         conf.insert_json5("connect/endpoints", json.dumps(others))
         self.session = zenoh.open(conf)

@@ -175,11 +175,27 @@ def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
     those of the Python controller: a measured force above arm.force_limit_n, a condition
     number at arm.cond_stop, a singular Jacobian solved without damping (seen here as a
     non-finite command with an infinite condition number), a non-finite task velocity or
-    command latch a fault (u = 0); above arm.cond_slow the command is slowed. The sensor
-    model never reports a non-finite frame, so the Python controller's frame gate has
-    nothing to hold here.
+    command latch a fault (u = 0); above arm.cond_slow the command is slowed. A non-finite
+    sensor frame is replaced by the last good one (s[S_HELD] says so), a fault after more
+    than arm.sensor_max_bad_frames in a row.
     """
-    o = L.S_SOUT
+    # the frame gate: a non-finite sensor frame is replaced by the last good one, a fault
+    # after more than arm.sensor_max_bad_frames in a row
+    finite = True
+    for j in range(6):
+        finite &= math.isfinite(s[L.S_SOUT + j])
+    held = not finite
+    if finite:
+        s[L.S_NBAD] = 0.0
+        for j in range(6):
+            s[L.S_WGOOD + j] = s[L.S_SOUT + j]
+    else:
+        s[L.S_NBAD] += 1.0
+        if s[L.S_NBAD] > fp[L.P_MAXBAD] and s[L.S_FAULT] == 0.0:
+            s[L.S_FAULT] = 2.0
+            s[L.S_FAULT_VAL] = s[L.S_NBAD]
+    s[L.S_HELD] = 1.0 if held else 0.0
+    o = L.S_WGOOD
     f_norm = math.sqrt(s[o] * s[o] + s[o + 1] * s[o + 1] + s[o + 2] * s[o + 2])
     if f_norm > fp[L.P_FLIM] and s[L.S_FAULT] == 0.0:
         s[L.S_FAULT] = 1.0
@@ -280,14 +296,16 @@ def arm_step(s, fp, ip, ref_x, ref_xd, ref_R, f_d, f_d_dot):
         return e_x_r, e_f_r[2], ori, dls, True, cond, scale, w_manip
     # limit_joint_rates(q, u scale, qd_max scale): speed limits slowed alike, direction kept,
     # then the position limits
-    ratio = 0.0
+    sp = math.inf
     for j in range(6):
-        ratio = max(ratio, abs(u[j] * scale) / (fp[L.P_QDMAX + j] * scale))
-    limited = ratio > 1.0
+        a = abs(u[j] * scale)
+        if a > 0:
+            sp = min(sp, fp[L.P_QDMAX + j] * scale / max(a, 1e-300))
+    limited = sp < 1.0
     for j in range(6):
         uj = u[j] * scale
         if limited:
-            uj = uj / ratio
+            uj = uj * sp
         lim = fp[L.P_QDMAX + j] * scale
         uj = min(max(uj, -lim), lim)
         qn = q[j] + uj * T

@@ -182,6 +182,7 @@ def pack(s: Scenario, arm: ZebraZero | None = None, mounting: Mounting | None = 
     _put(fp, L.P_FLIM, a.force_limit_n)
     _put(fp, L.P_CSLOW, a.cond_slow)
     _put(fp, L.P_CSTOP, a.cond_stop)
+    _put(fp, L.P_MAXBAD, a.sensor_max_bad_frames)
     _put(fp, L.P_CMIN, inspect.signature(condition_scale).parameters["min_scale"].default)
     _put(fp, L.P_BOUNDS, _state_bounds(s.stability))
 
@@ -279,6 +280,12 @@ def _stop_reason(sc: Scenario, s: np.ndarray) -> str:
     if code == 1:
         what = f"measured force {value:.1f} N > arm.force_limit_n = {a.force_limit_n:g} N"
         return f"protective stop at t = {t:.3f} s: {what}"
+    if code == 2:
+        what = (
+            f"{int(value)} non-finite force/torque frames in a row "
+            f"(arm.sensor_max_bad_frames = {a.sensor_max_bad_frames})"
+        )
+        return f"sensor fault at t = {t:.3f} s: {what}"
     if code == 3:
         what = f"condition number {value:.3g} of the arm's Jacobian >= arm.cond_stop = "
         return f"singularity at t = {t:.3f} s: {what}{a.cond_stop:g}"

@@ -4,8 +4,8 @@ The kernels take a handful of flat arrays instead of objects: ``s`` (float64) th
 state of the plant and both controllers, ``fp`` (float64) the parameters, ``ip`` (int64) the
 integer counts and option flags, ``pushes`` (n, 6) and ``noise`` (m, 6). The offsets below are
 plain integers, frozen into the kernels when they compile (numba reads module globals as
-constants). After editing this file, delete ``__pycache__`` of this package so that the
-cached kernels are rebuilt (numba checks only the timestamp of a kernel's own file).
+constants). The package drops its whole kernel cache when any of its sources changes (see
+``uvms.sim.compiled.__init__``), so an edit here recompiles every kernel.
 """
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ S_CNT = _s.take(3)  # counts: dls ticks, joint-limited ticks, sensor-saturated t
 S_ROW = _s.take()  # log rows written
 S_STOP = _s.take()  # 0 running; 1 an arm fault (code in S_FAULT); 2 the state diverged
 S_T_STOP = _s.take()  # time of the stop (s)
-S_FAULT = _s.take()  # 0 none, 1 force limit, 3 cond_stop, 4 v_e_b, 5 u not finite, 6 singular
+S_FAULT = _s.take()  # 0 none, 1 force, 2 sensor, 3 cond_stop, 4 v_e_b, 5 u non-finite, 6 singular
 S_FAULT_VAL = _s.take()  # the number the fault's message quotes (force N, condition number)
 S_DIV_I = _s.take()  # which checked quantity diverged (index of simulate._CHECKED)
 S_DIV_PEAK = _s.take()  # its largest magnitude
@@ -69,6 +69,9 @@ S_CPHI = _s.take()
 S_SM = _s.take()  # the sensor's last sample count m (-1: none) and its a^m, gain
 S_SAM = _s.take()
 S_SGAIN = _s.take()
+S_WGOOD = _s.take(6)  # the arm controller's last finite sensor frame (zeros before one)
+S_NBAD = _s.take()  # non-finite frames in a row
+S_HELD = _s.take()  # 1 when this arm tick used the held frame
 N_STATE = _s.n
 
 # -- float parameters fp ------------------------------------------------------------------
@@ -144,6 +147,7 @@ P_NEXP = _f.take()  # exp(-dt / tau_s) of the Nomad's lag (its unsaturated step)
 P_NEXPM1 = _f.take()  # expm1(-dt / tau_s)
 P_SA = _f.take()  # exp(-1 / (rate T)) of the sensor's filter (T > 0)
 P_CMIN = _f.take()  # the speed factor at cond_stop (control.arm.condition_scale)
+P_MAXBAD = _f.take()  # arm.sensor_max_bad_frames
 P_BOUNDS = _f.take(12)  # the stability bounds of the checked quantities
 N_FLOAT = _f.n
 

@@ -38,6 +38,10 @@ def initial_state(s, fp, ip, pushes, noise):
     s[L.S_MU] = 0.0
     s[L.S_MOVING] = 0.0 if ip[L.I_HYST] else 1.0
     s[L.S_PHIP_SET] = 0.0
+    for j in range(6):
+        s[L.S_WGOOD + j] = 0.0
+    s[L.S_NBAD] = 0.0
+    s[L.S_HELD] = 0.0
     for o in (L.S_PIDX, L.S_PIDF, L.S_PIDV):
         for j in range(7):
             s[o + j] = 0.0
@@ -85,7 +89,7 @@ def _log_row(s, log, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, 
     row[58] = 1.0 if sat else 0.0
     row[59] = cond
     row[60] = scale
-    row[61] = 0.0  # wrench_held: the sensor model never reports a non-finite frame
+    row[61] = s[L.S_HELD]
     s[L.S_ROW] = r + 1
 
 
