@@ -76,7 +76,7 @@ def fakes(monkeypatch):
     calls = {"simulate": [], "figures": [], "reproduce": []}
     state = {"complete": True, "n_fail": 0, "raise": None}
 
-    def simulate(scenario, progress=None):
+    def simulate(scenario, progress=None, engine="auto"):
         calls["simulate"].append(scenario)
         for k in range(1, 101):
             progress(k / 100)

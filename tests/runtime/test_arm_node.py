@@ -114,3 +114,20 @@ def test_while_holding_the_tool_returns_to_the_hold_point(setup_1s, cfg):
     v = _tool_velocity_along_force_axis(setup, q2, odom.eta, u)
     assert abs(z @ (x2 - x0)) > 1e-4
     assert np.sign(v) == np.sign(z @ (x0 - x2))  # towards the hold point
+
+
+def test_a_force_over_the_limit_is_a_protective_stop_fault(cfg):
+    setup = make_setup("arm.force_limit_n=50")
+    node, plant = _node(setup, cfg)
+    js, odom, _ = _state(setup)
+    u = _command(node, plant, js, odom, np.zeros(6), 0)
+    assert np.any(u != 0.0) and not node.faults.active
+    w = np.zeros(6)
+    w[2] = -80.0  # 80 N > 50 N: below the sensor's saturation, so not a FORCE_* fault
+    u = _command(node, plant, js, odom, w, setup.n_arm)
+    assert "ARM_PROTECTIVE_STOP" in node.faults.active
+    assert "protective stop" in node.faults.active["ARM_PROTECTIVE_STOP"]
+    assert u is not None and np.all(u == 0.0)
+    # latched: a good sample afterwards still commands nothing
+    u = _command(node, plant, js, odom, np.zeros(6), 2 * setup.n_arm)
+    assert np.all(u == 0.0)

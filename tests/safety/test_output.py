@@ -76,7 +76,7 @@ def test_an_empty_existing_out_is_fine(tmp_path):
 def test_ctrl_c_leaves_an_incomplete_marker_and_no_manifest(tmp_path, capsys, monkeypatch):
     import uvms.sim
 
-    def interrupted(scenario, progress=None):
+    def interrupted(scenario, progress=None, engine="auto"):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(uvms.sim, "simulate", interrupted)
@@ -146,7 +146,7 @@ def test_reproduce_marks_and_manifests_the_whole_folder(tmp_path, monkeypatch):
     import uvms.sim
     from uvms.sim.result import SIGNALS, Result
 
-    def simulate(scenario, progress=None):
+    def simulate(scenario, progress=None, engine="auto"):
         data = np.zeros((3, len(SIGNALS)))
         ok = scenario.name != "tracking"
         return Result(scenario, data, tuple(SIGNALS), complete=ok, stop_reason="" if ok else "x")

@@ -119,6 +119,9 @@ class ArmNode(ControllerNode):
         else:
             out = self.ctl.step(ArmInputs(q, eta, eta_dot, w, ref, f_d, f_d_dot, normal))
         self.R_wr = out.R_wr
+        if out.fault:  # the law's latched stop (force limit, sensor, singularity): u is zero
+            kind = out.fault.split(":", 1)[0].upper().replace(" ", "_")
+            self.faults.raise_(f"ARM_{kind}", out.fault, t, now)
         if np.all(np.isfinite(out.u)):
             self.u = out.u
             self.send(JointVelocityCommand(out.u), k)

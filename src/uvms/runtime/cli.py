@@ -12,10 +12,11 @@ __all__ = ["add_commands"]
 def _node(args: argparse.Namespace) -> int:
     from uvms.cli import UsageError
     from uvms.runtime.config import load_config
-    from uvms.runtime.runner import make_node, run_node
+    from uvms.runtime.runner import make_node, run_node, set_priority
 
     try:
         cfg = load_config(args.config)
+        set_priority(cfg.nice)  # before the transport starts its threads
         node = make_node(args.name, cfg)
     except ValueError as exc:  # the file, the scenario it names, or the node's setup
         raise UsageError(f"{args.config}: {exc}" if str(args.config) not in str(exc)

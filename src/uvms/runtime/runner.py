@@ -19,7 +19,7 @@ from uvms.runtime.transport import make_transport
 from uvms.runtime.vehicle_node import VehicleNode
 from uvms.scenarios import load_scenario
 
-__all__ = ["NODE_CLASSES", "make_node", "run_node"]
+__all__ = ["NODE_CLASSES", "make_node", "run_node", "set_priority"]
 
 NODE_CLASSES = {"plant": PlantNode, "arm": ArmNode, "vehicle": VehicleNode}
 
@@ -33,13 +33,24 @@ def make_node(name: str, cfg: RuntimeConfig, transport=None, clock=None):
     return NODE_CLASSES[name](cfg, setup, tr, clock, Path(cfg.out) / name)
 
 
+def set_priority(nice: int) -> int:
+    """Ask for scheduling priority ``nice`` for every thread of this process (on Linux a
+    thread has its own; the transport's threads must not lag the loop's); returns the one
+    the calling thread has. Where the system refuses, priorities stay as they were."""
+    tids = [0]
+    if os.path.isdir("/proc/self/task"):
+        tids += [int(t) for t in os.listdir("/proc/self/task")]
+    for tid in tids:
+        try:
+            os.setpriority(os.PRIO_PROCESS, tid, nice)
+        except OSError:  # PermissionError included: not allowed here
+            pass
+    return os.getpriority(os.PRIO_PROCESS, 0)
+
+
 def run_node(node, cfg: RuntimeConfig) -> int:
     """Run ``node`` (from :func:`make_node`) to the end of the run or a signal; returns 0."""
-    try:
-        os.setpriority(os.PRIO_PROCESS, 0, cfg.nice)
-    except (PermissionError, OSError):  # not allowed here: keep the inherited priority
-        pass
-    node.nice = os.getpriority(os.PRIO_PROCESS, 0)
+    node.nice = set_priority(cfg.nice)  # again: threads the transport started since
 
     def stop(signum, frame):
         node.stop = True
