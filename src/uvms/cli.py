@@ -28,6 +28,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from uvms import __version__
+from uvms.atomic import write_text_atomic
 from uvms.scenarios import (
     BUILTIN_SECTIONS,
     Q_STAR_DEG,
@@ -106,17 +107,8 @@ MANIFEST = "manifest.json"
 
 
 def _write_atomic(path: Path, text: str) -> Path:
-    """Write ``text`` to ``path`` whole: a temporary file in the same folder, then a rename."""
-    tmp = path.with_name(path.name + ".part")
-    try:
-        with tmp.open("w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    """Write ``text`` to ``path`` whole, flushed to the disk (:mod:`uvms.atomic`)."""
+    return write_text_atomic(path, text, sync=True)
 
 
 def _files(out: Path) -> dict[str, tuple[int, int]]:

@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from uvms.atomic import write_text_atomic
+
 __all__ = ["run_benchmarks", "format_table", "write_json"]
 
 
@@ -287,8 +289,4 @@ def format_table(r: dict[str, Any]) -> str:
 
 def write_json(r: dict[str, Any], path: str | os.PathLike[str]) -> Path:
     """Write the figures as JSON (written whole, then renamed)."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".part")
-    tmp.write_text(json.dumps(r, indent=2, sort_keys=True) + "\n")
-    tmp.replace(path)
-    return path
+    return write_text_atomic(path, json.dumps(r, indent=2, sort_keys=True) + "\n")

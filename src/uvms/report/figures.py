@@ -23,6 +23,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Rectangle
 
 from uvms.arms import zebra_zero
+from uvms.atomic import atomic_path
 from uvms.frames import R_wv, pose_in_world, zenom_mounting
 from uvms.report.posture import NOMAD_RADIUS_M
 from uvms.scenarios.schema import SurfaceSpec
@@ -418,12 +419,10 @@ def save_png(fig: Figure, path: str | os.PathLike[str]) -> Path:
     The figure is cleared afterwards, so its artists can be freed.
     """
     path = Path(path)
-    tmp = path.with_name(path.name + ".part")
     try:
-        fig.savefig(tmp, dpi=DPI, format="png")
-        tmp.replace(path)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=DPI, format="png")
     finally:
-        tmp.unlink(missing_ok=True)
         fig.clear()
     return path
 

@@ -20,6 +20,7 @@ import numpy as np
 
 from uvms import __version__
 from uvms.arms import manipulability, manipulability_map, optimize_posture, zebra_zero
+from uvms.atomic import write_text_atomic
 from uvms.report.claims import Claim, Measured, evaluate_claims
 from uvms.report.figures import (
     THESIS_CASES,
@@ -84,13 +85,7 @@ class _Content:
 
 def _write_text(path: Path, text: str) -> Path:
     """Write ``text`` (UTF-8) under a temporary name, then rename it to ``path``."""
-    tmp = path.with_name(path.name + ".part")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return write_text_atomic(path, text)
 
 
 def _rel(path: Path, root: Path) -> str:

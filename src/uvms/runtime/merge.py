@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from uvms.atomic import write_text_atomic
 from uvms.runtime.recorder import read_rows
 from uvms.runtime.setup import RunSetup
 from uvms.sim.result import SIGNALS, Result
@@ -89,9 +90,7 @@ def merge_faults(nodes_dir: Path, out: Path) -> list[dict]:
                 except json.JSONDecodeError:  # a line cut by a kill
                     pass
     events.sort(key=lambda e: e["wall_ns"])
-    tmp = out.with_name(out.name + ".part")
-    tmp.write_text("".join(json.dumps(e) + "\n" for e in events), encoding="utf-8")
-    tmp.replace(out)
+    write_text_atomic(out, "".join(json.dumps(e) + "\n" for e in events))
     return events
 
 

@@ -12,6 +12,7 @@ import json
 import os
 from pathlib import Path
 
+from uvms.atomic import write_text_atomic
 from uvms.runtime.clock import LoopStats, MonotonicClock
 from uvms.runtime.config import RuntimeConfig
 from uvms.runtime.faults import FaultLog
@@ -171,10 +172,8 @@ class Node:
 
     def write_timing(self) -> None:
         if self.out_dir is not None:
-            path = self.out_dir / "timing.json"
-            tmp = path.with_name("timing.json.part")
-            tmp.write_text(json.dumps(self.timing(), indent=1) + "\n")
-            tmp.replace(path)
+            text = json.dumps(self.timing(), indent=1) + "\n"
+            write_text_atomic(self.out_dir / "timing.json", text)
 
     def close(self) -> None:
         self.write_timing()

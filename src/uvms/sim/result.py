@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from uvms.atomic import atomic_path
 from uvms.scenarios.schema import Scenario
 
 __all__ = ["SIGNALS", "CONTRACT_COLUMNS", "Log", "Result"]
@@ -152,20 +153,14 @@ class Result:
         The rows of a stopped run are written as they are: whether the run is complete is
         ``self.complete`` (and, for ``uvms run``, the folder's ``INCOMPLETE`` / manifest).
         """
-        path = Path(path)
-        tmp = path.with_name(path.name + ".part")
-        try:
-            with tmp.open("w", newline="") as f:
-                w = csv.writer(f)
-                w.writerow(self.names)
-                for row in self.data:
-                    w.writerow([_fmt(v) for v in row])
-                f.flush()
-                os.fsync(f.fileno())
-            tmp.replace(path)
-        finally:
-            tmp.unlink(missing_ok=True)
-        return path
+        with atomic_path(path) as tmp, tmp.open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(self.names)
+            for row in self.data:
+                w.writerow([_fmt(v) for v in row])
+            f.flush()
+            os.fsync(f.fileno())
+        return Path(path)
 
 
 def _fmt(v: float) -> str:

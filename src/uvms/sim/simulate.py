@@ -11,12 +11,13 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
 from uvms.arms import optimize_posture, zebra_zero
 from uvms.arms.base import Arm
-from uvms.contact import CompliantTip, Cylinder, ForceSensorParams, Plane, Push
+from uvms.contact import CompliantTip, Cylinder, ForceSensorParams, Plane, Push, Surface
 from uvms.control.arm import ArmController, ArmInputs
 from uvms.control.vehicle import VehicleController, VehicleInputs
 from uvms.frames import Mounting, pose_in_world, zenom_mounting
@@ -26,7 +27,7 @@ from uvms.sim.result import Log, Result
 from uvms.tasks import force_reference, task_from_spec
 from uvms.vehicles import NomadParams, Rov3Params
 
-__all__ = ["simulate", "build_surface", "preferred_posture"]
+__all__ = ["simulate", "build_plant", "build_surface", "preferred_posture", "run_start"]
 
 
 def build_surface(spec: SurfaceSpec) -> Plane | Cylinder | None:
@@ -45,6 +46,44 @@ def preferred_posture(arm: Arm, posture: str) -> np.ndarray:
         return q_thesis
     q_opt, _ = optimize_posture(arm, free_joints=(1, 2), fixed={0: 0.0}, q0=q_thesis)
     return np.asarray(q_opt)
+
+
+class RunStart(NamedTuple):
+    """A run's start: q0 (n,) rad, eta0 (3,) (m, m, rad), T_we0 (4, 4) the tool's pose in w,
+    the task (t -> Reference) anchored there, q_star (n,) rad the preferred posture."""
+
+    q0: np.ndarray
+    eta0: np.ndarray
+    T_we0: np.ndarray
+    task: Callable
+    q_star: np.ndarray
+
+
+def run_start(s: Scenario, arm: Arm, mounting: Mounting) -> RunStart:
+    """Check q0 against the arm (ValueError naming ``q0_deg``) and build the run's start."""
+    q0 = np.radians(np.array(s.q0_deg))
+    if q0.shape != (arm.n,):
+        raise ValueError(f"q0_deg: expected {arm.n} joints, got {q0.size}")
+    if not arm.within_limits(q0):
+        raise ValueError(f"q0_deg: {list(s.q0_deg)} is outside the joint limits")
+    eta0 = np.array([s.vehicle0[0], s.vehicle0[1], math.radians(s.vehicle0[2])])
+    T_we0 = pose_in_world(arm.fk(q0), eta0, mounting)
+    axis = (None, None) if s.surface.kind != "cylinder" else (s.surface.point, s.surface.axis)
+    task = task_from_spec(s.task, T_we0[:3, 3], T_we0[:3, :3], *axis)
+    return RunStart(q0, eta0, T_we0, task, preferred_posture(arm, s.vehicle.posture))
+
+
+def build_plant(s: Scenario, arm: Arm, mounting: Mounting, surface: Surface | None) -> Plant:
+    """The scenario's :class:`Plant` (joints, ROV emulation, Nomad, tip, sensor, pushes)."""
+    pushes = tuple(Push(p.t_start_s, p.duration_s, p.force_n, p.rise_s) for p in s.pushes)
+    return Plant(
+        arm, mounting, surface, CompliantTip(s.tip_stiffness), _sensor_params(s),
+        Rov3Params(s.rov.m, s.rov.d_lin, s.rov.d_quad),
+        NomadParams(s.nomad.tau_s, s.nomad.v_max, s.nomad.omega_max, s.nomad.a_max,
+                    s.nomad.alpha_max),
+        pushes, s.plant_dt_s,
+        s.arm.joint_time_constant_s if s.arm.joint_model == "first_order" else None,
+    )  # fmt: skip
 
 
 def _sensor_params(s: Scenario) -> ForceSensorParams:
@@ -88,25 +127,8 @@ def simulate(
     n_veh = round(s.vehicle.period_s / dt)
     n_ticks = round(s.duration_s / dt)
     surface = build_surface(s.surface)
-    q0 = np.radians(np.array(s.q0_deg))
-    if q0.shape != (arm.n,):
-        raise ValueError(f"q0_deg: expected {arm.n} joints, got {q0.size}")
-    if not arm.within_limits(q0):
-        raise ValueError(f"q0_deg: {list(s.q0_deg)} is outside the joint limits")
-    eta0 = np.array([s.vehicle0[0], s.vehicle0[1], math.radians(s.vehicle0[2])])
-    T_we0 = pose_in_world(arm.fk(q0), eta0, mounting)
-    axis = (None, None) if s.surface.kind != "cylinder" else (s.surface.point, s.surface.axis)
-    task = task_from_spec(s.task, T_we0[:3, 3], T_we0[:3, :3], *axis)
-    q_star = preferred_posture(arm, s.vehicle.posture)
-
-    pushes = tuple(Push(p.t_start_s, p.duration_s, p.force_n, p.rise_s) for p in s.pushes)
-    plant = Plant(
-        arm, mounting, surface, CompliantTip(s.tip_stiffness), _sensor_params(s),
-        Rov3Params(s.rov.m, s.rov.d_lin, s.rov.d_quad),
-        NomadParams(s.nomad.tau_s, s.nomad.v_max, s.nomad.omega_max, s.nomad.a_max,
-                    s.nomad.alpha_max),
-        pushes, dt, s.arm.joint_time_constant_s if s.arm.joint_model == "first_order" else None,
-    )  # fmt: skip
+    q0, eta0, T_we0, task, q_star = run_start(s, arm, mounting)
+    plant = build_plant(s, arm, mounting, surface)
     arm_ctl = ArmController(arm, mounting, s.arm, s.tip_stiffness)
     veh_ctl = VehicleController(arm, mounting, s.vehicle, q_star)
     arm_ctl.reset()

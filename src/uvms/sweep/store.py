@@ -18,6 +18,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from uvms.atomic import write_text_atomic
 from uvms.sweep.definition import FORMAT, SweepDefinition
 from uvms.sweep.metrics import METRICS
 
@@ -137,9 +138,7 @@ class ResultsStore:
             "columns": list(self.columns),
             "definition": self.definition.to_json(),
         }
-        tmp = self.json_path.with_name("sweep.json.part")
-        tmp.write_text(json.dumps(doc, indent=2) + "\n")
-        tmp.replace(self.json_path)
+        write_text_atomic(self.json_path, json.dumps(doc, indent=2) + "\n")
 
     # --- rows ----------------------------------------------------------------------------
 

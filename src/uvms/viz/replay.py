@@ -30,6 +30,7 @@ import umsgpack
 
 from uvms.arms import zebra_zero
 from uvms.arms.zebra_zero import ZebraZero
+from uvms.atomic import write_text_atomic
 from uvms.frames import Mounting, zenom_mounting
 from uvms.sim.result import Result
 from uvms.spatial import make_transform, rot_to_quat, rot_x
@@ -404,11 +405,4 @@ def write_replay(
     when no row has a finite pose, ``arm`` when it is not a Zebra-Zero.
     """
     path = Path(path)
-    text = replay_html(result, arm, mounting, fps, max_frames)
-    tmp = path.with_name(path.name + ".part")
-    try:
-        tmp.write_text(text, encoding="utf-8")
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return write_text_atomic(path, replay_html(result, arm, mounting, fps, max_frames))

@@ -18,7 +18,7 @@ import numpy as np
 
 from uvms.arms.base import Arm
 from uvms.arms.zebra_zero import ZebraZero
-from uvms.frames import Mounting, pose_in_world, zenom_mounting
+from uvms.frames import Mounting, zenom_mounting
 from uvms.scenarios.schema import Scenario
 from uvms.sim.compiled import layout as L
 from uvms.sim.result import SIGNALS, Result
@@ -80,24 +80,14 @@ def pack(s: Scenario, arm: ZebraZero | None = None, mounting: Mounting | None = 
     """The kernel's arrays and the Python-side numbers (q*, x_e0, w*) for scenario ``s``."""
     from uvms.control.arm import condition_scale
     from uvms.control.vehicle import VehicleController
-    from uvms.sim.simulate import _sensor_params, _state_bounds, build_surface, preferred_posture
-    from uvms.tasks import task_from_spec
+    from uvms.sim.simulate import _sensor_params, _state_bounds, build_surface, run_start
 
     arm = ZebraZero() if arm is None else arm
     mounting = zenom_mounting() if mounting is None else mounting
     dt = s.plant_dt_s
     n_arm, n_veh = round(s.arm.period_s / dt), round(s.vehicle.period_s / dt)
     n_ticks = round(s.duration_s / dt)
-    q0 = np.radians(np.array(s.q0_deg))
-    if q0.shape != (arm.n,):
-        raise ValueError(f"q0_deg: expected {arm.n} joints, got {q0.size}")
-    if not arm.within_limits(q0):
-        raise ValueError(f"q0_deg: {list(s.q0_deg)} is outside the joint limits")
-    eta0 = np.array([s.vehicle0[0], s.vehicle0[1], math.radians(s.vehicle0[2])])
-    T_we0 = pose_in_world(arm.fk(q0), eta0, mounting)
-    axis = (None, None) if s.surface.kind != "cylinder" else (s.surface.point, s.surface.axis)
-    task_from_spec(s.task, T_we0[:3, 3], T_we0[:3, :3], *axis)  # validates as Python does
-    q_star = preferred_posture(arm, s.vehicle.posture)
+    q0, eta0, T_we0, _, q_star = run_start(s, arm, mounting)  # validates as Python does
     veh = VehicleController(arm, mounting, s.vehicle, q_star)
     sensor = _sensor_params(s)
     surface = build_surface(s.surface)
