@@ -128,7 +128,7 @@ def _sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-class _Output:
+class OutputDir:
     """The ``--out`` folder of one command: refused when not empty (unless ``force``), marked
     ``INCOMPLETE`` from the start, and given ``manifest.json`` at :meth:`finish`.
 
@@ -172,7 +172,7 @@ class _Output:
             "A finished run removes this file and writes manifest.json.\n",
         )
 
-    def __enter__(self) -> _Output:
+    def __enter__(self) -> OutputDir:
         return self
 
     def __exit__(self, kind: type | None, exc: BaseException | None, tb: object) -> None:
@@ -237,7 +237,7 @@ def _list(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace) -> int:
     scenario = _load(args.scenario, args.set)
     how = " ".join(["uvms run", args.scenario] + [f"--set {a}" for a in args.set])
-    with _Output(args.out, args.force, how) as output:
+    with OutputDir(args.out, args.force, how) as output:
         out = output.out
         written = [_write_scenario(scenario, out / "scenario.toml", how)]
         result = _simulate(scenario, args.scenario, args.engine)
@@ -271,7 +271,7 @@ def _reproduce(args: argparse.Namespace) -> int:
         + [f"--only {n}" for n in args.only or ()]
         + [f"--set {a}" for a in args.set]
     )
-    with _Output(args.out, args.force, how_all) as output:
+    with OutputDir(args.out, args.force, how_all) as output:
         out = output.out
         results = {}
         stopped = False

@@ -22,3 +22,11 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, argv, needle):
     err = capsys.readouterr().err.strip()
     assert code == 2
     assert len(err.splitlines()) == 1 and needle in err and "Traceback" not in err
+
+
+def test_up_refuses_a_non_empty_out_without_force(tmp_path, capsys):
+    (tmp_path / "keep.txt").write_text("a user's file\n")
+    code = main(["up", "line-contact", "--set", "duration_s=0.1", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 2 and "--force" in err and "not empty" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt"]  # nothing started

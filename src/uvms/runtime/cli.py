@@ -25,7 +25,7 @@ def _node(args: argparse.Namespace) -> int:
 
 
 def _up(args: argparse.Namespace) -> int:
-    from uvms.cli import UsageError, _load
+    from uvms.cli import OutputDir, UsageError, _load
     from uvms.runtime.setup import build_setup
     from uvms.runtime.supervisor import run_up
 
@@ -39,8 +39,12 @@ def _up(args: argparse.Namespace) -> int:
             raise ValueError(f"--delay-ticks: expected an integer >= 0, got {args.delay_ticks}")
     except ValueError as exc:
         raise UsageError(f"{args.scenario}: {exc}") from None
-    up = run_up(scenario, Path(args.out), args.transport, how, settings)
-    r = up.result
+    with OutputDir(args.out, args.force, how) as output:
+        up = run_up(scenario, output.out, args.transport, how, settings)
+        r = up.result
+        bad = {n: c for n, c in up.exits.items() if c != 0}
+        reason = r.stop_reason or (f"node exits {bad}" if bad else "")
+        output.finish(r.complete and not bad, reason)
     print(f"{scenario.name}: {len(r.data)} rows over {args.transport}")
     for node, d in up.timing.items():
         if d.get("period_mean_s") is None:
@@ -57,7 +61,6 @@ def _up(args: argparse.Namespace) -> int:
     if not r.complete:
         print(f"uvms: {scenario.name} {r.stop_reason}", file=sys.stderr)
         return 1
-    bad = {n: c for n, c in up.exits.items() if c != 0}
     if bad:
         print(f"uvms: node exits {bad}", file=sys.stderr)
         return 1
@@ -77,6 +80,7 @@ def add_commands(sub, set_help: str) -> None:
     p.add_argument("--transport", choices=("zenoh", "udp"), default="zenoh",
                    help="zenoh (peer mode, default) or udp")  # fmt: skip
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=set_help)
+    p.add_argument("--force", action="store_true", help="write over a non-empty --out")
     p.add_argument(
         "--delay-ticks",
         type=int,
