@@ -25,7 +25,7 @@ def _drop_stale_cache(package_dir: Path) -> None:
         if stamp.is_file() and stamp.read_text() == digest.hexdigest():
             return
         for cached in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
-            cached.unlink()
+            cached.unlink(missing_ok=True)
         cache.mkdir(exist_ok=True)
         stamp.write_text(digest.hexdigest())
     except OSError:  # a read-only install: numba then caches in its user directory
