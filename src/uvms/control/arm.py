@@ -155,9 +155,10 @@ def condition_scale(
     return 1.0 - (1.0 - min_scale) * (cond - cond_slow) / (cond_stop - cond_slow)
 
 
-def _cond(A: np.ndarray) -> float:
+def _svd(A: np.ndarray) -> tuple[np.ndarray, float]:
+    """A's singular values (descending) and its condition number (inf when singular)."""
     s = np.linalg.svd(A, compute_uv=False)
-    return float(s[0] / s[-1]) if s[-1] > 0 else math.inf
+    return s, float(s[0] / s[-1]) if s[-1] > 0 else math.inf
 
 
 class ArmController:
@@ -240,9 +241,17 @@ class ArmController:
         return rpy_to_omega(phi) @ (J_R_d @ ref.omega_w + u_phi), False
 
     def _wrist_command(
-        self, R_bp_d: np.ndarray, q_p: np.ndarray, q: np.ndarray, J22: np.ndarray, R_bp: np.ndarray
+        self,
+        R_bp_d: np.ndarray,
+        q_p: np.ndarray,
+        q: np.ndarray,
+        J22: np.ndarray,
+        R_bp: np.ndarray,
+        sv_22: np.ndarray,
     ) -> tuple[np.ndarray, bool]:
         """Open-loop wrist (6.4.1): joint rates reaching the IK of R_bp^d in one period.
+
+        sv_22: the singular values of J22 (for the damped fallback).
 
         When no wrist solution lies within the limits, turn the wrist towards R_bp^d by the
         quaternion error instead (deadbeat rate, clipped by the limits later) and report it.
@@ -253,7 +262,7 @@ class ArmController:
         except ValueError:
             omega_b = quaternion_error(R_bp, R_bp_d) / T
             u_o, _ = dls_solve(
-                J22, omega_b, self.spec.dls_wrist_sigma_min, self.spec.dls_wrist_lambda_max
+                J22, omega_b, self.spec.dls_wrist_sigma_min, self.spec.dls_wrist_lambda_max, sv_22
             )
             return u_o, False
         return (q_o_d - q[3:]) / T, True
@@ -331,37 +340,40 @@ class ArmController:
                 omega_p_b = R_wb.T @ (omega_cmd - omega_v)  # (4.16)
             if s.law == "coupled":  # (4.23): the tool Jacobian, all joints at once
                 Jt = arm.jacobian(q, point="tool")
-                cond = _cond(Jt)
+                sv_t, cond = _svd(Jt)
                 u, d = dls_solve(
-                    Jt, np.concatenate((v_e_b, omega_p_b)), s.dls_sigma_min, s.dls_lambda_max
-                )
+                    Jt, np.concatenate((v_e_b, omega_p_b)), s.dls_sigma_min, s.dls_lambda_max,
+                    sv_t,
+                )  # fmt: skip
                 dls |= d
             else:
                 J11, J21, J22 = J[:3, :3], J[3:, :3], J[3:, 3:]
                 if s.orientation == "open_loop":  # (6.4.1): wrist joints to the IK of R_bp^d
                     R_bp_d = R_wb.T @ ref.R_we @ (R_be.T @ R_bp)
                     S_r = skew(r_b)
-                    cond = max(_cond(J11 - S_r @ J21), _cond(J22))
+                    A = J11 - S_r @ J21  # the arm joints' map to the tool velocity
+                    (sv_a, cond_a), (sv_22, cond_22) = _svd(A), _svd(J22)
+                    cond = max(cond_a, cond_22)
                     q_p_next = q[:3]
                     for _ in range(2):  # IK at the arm joints expected at the next tick
-                        u_o, reachable = self._wrist_command(R_bp_d, q_p_next, q, J22, R_bp)
+                        u_o, reachable = self._wrist_command(R_bp_d, q_p_next, q, J22, R_bp, sv_22)
                         wrist_limited |= not reachable
                         # tool velocity J11 u_p + (J21 u_p + J22 u_o) x r_b = v_e_b, for u_p
                         u_p, d = dls_solve(
-                            J11 - S_r @ J21,
-                            v_e_b + S_r @ J22 @ u_o,
-                            s.dls_sigma_min,
-                            s.dls_lambda_max,
+                            A, v_e_b + S_r @ J22 @ u_o, s.dls_sigma_min, s.dls_lambda_max, sv_a
                         )
                         q_p_next = q[:3] + u_p * s.period_s
                 else:  # (4.32) with x_dot_ffe, then (4.43)
-                    cond = max(_cond(J11), _cond(J22))
+                    (sv_11, cond_11), (sv_22, cond_22) = _svd(J11), _svd(J22)
+                    cond = max(cond_11, cond_22)
                     u_p, d = dls_solve(
-                        J11, v_e_b - np.cross(omega_p_b, r_b), s.dls_sigma_min, s.dls_lambda_max
-                    )
+                        J11, v_e_b - np.cross(omega_p_b, r_b), s.dls_sigma_min, s.dls_lambda_max,
+                        sv_11,
+                    )  # fmt: skip
                     u_o, d_o = dls_solve(
-                        J22, omega_p_b - J21 @ u_p, s.dls_wrist_sigma_min, s.dls_wrist_lambda_max
-                    )
+                        J22, omega_p_b - J21 @ u_p, s.dls_wrist_sigma_min, s.dls_wrist_lambda_max,
+                        sv_22,
+                    )  # fmt: skip
                     d |= d_o
                 dls |= d
                 u = np.concatenate((u_p, u_o))

@@ -23,7 +23,11 @@ __all__ = [
 
 
 def dls_solve(
-    A: np.ndarray, b: np.ndarray, sigma_min: float, lambda_max: float
+    A: np.ndarray,
+    b: np.ndarray,
+    sigma_min: float,
+    lambda_max: float,
+    sv: np.ndarray | None = None,
 ) -> tuple[np.ndarray, bool]:
     """Solve ``A x = b`` (A square), damped near a singularity; returns ``(x, damped)``.
 
@@ -32,8 +36,9 @@ def dls_solve(
     ``lambda^2 = lambda_max^2 (1 - (s / sigma_min)^2)`` (Nakamura and Hanafusa 1986;
     Chiaverini's variable damping): continuous at the threshold, ``lambda_max`` at s = 0.
     Units: sigma_min and lambda_max in the unit of A (m/rad for a position Jacobian).
+    sv: A's singular values, descending, when the caller has them already (not recomputed).
     """
-    s = np.linalg.svd(A, compute_uv=False)
+    s = np.linalg.svd(A, compute_uv=False) if sv is None else sv
     s_min = float(s[-1])
     if s_min >= sigma_min or sigma_min == 0.0:
         return np.linalg.solve(A, b), False

@@ -67,6 +67,26 @@ def _rk4_nu(fp, nu, tau, dt):
 
 
 @njit(**_JIT)
+def _lag_error(e0, tau, a_max, dt, e_dt, em1_dt):
+    """The error e = |c - w| of nomad._lag_exact over dt: (e at dt, integral of e over dt).
+
+    e shrinks at a_max while e > a_max tau, then as e' = -e / tau; e_dt = exp(-dt / tau) and
+    em1_dt = expm1(-dt / tau) are precomputed for the common case of no saturation.
+    """
+    e_knee = a_max * tau
+    integral, rest, e_start = 0.0, dt, e0
+    if e0 > e_knee:
+        t1 = (e0 - e_knee) / a_max
+        if dt <= t1:
+            return e0 - a_max * dt, e0 * dt - 0.5 * a_max * dt * dt
+        integral = e0 * t1 - 0.5 * a_max * t1 * t1
+        rest, e_start = dt - t1, e_knee
+    if rest == dt:
+        return e_start * e_dt, integral + e_start * tau * -em1_dt
+    return e_start * math.exp(-rest / tau), integral + e_start * tau * -math.expm1(-rest / tau)
+
+
+@njit(**_JIT)
 def _lag2(w0, w1, c0, c1, tau, a_max, dt, e_dt, em1_dt):
     """Exact step of the planar lag (nomad._lag_exact): (w0', w1', dx0, dx1)."""
     d0, d1 = c0 - w0, c1 - w1
@@ -74,49 +94,19 @@ def _lag2(w0, w1, c0, c1, tau, a_max, dt, e_dt, em1_dt):
     if e0 == 0.0:
         return c0, c1, c0 * dt, c1 * dt
     d0, d1 = d0 / e0, d1 / e0
-    e_knee = a_max * tau
-    integral, rest, e_start = 0.0, dt, e0
-    if e0 > e_knee:
-        t1 = (e0 - e_knee) / a_max
-        if dt <= t1:
-            e1 = e0 - a_max * dt
-            g = e0 * dt - 0.5 * a_max * dt * dt
-            return c0 - e1 * d0, c1 - e1 * d1, c0 * dt - g * d0, c1 * dt - g * d1
-        integral = e0 * t1 - 0.5 * a_max * t1 * t1
-        rest, e_start = dt - t1, e_knee
-    if rest == dt:  # the common case: exp(-dt / tau) and expm1 precomputed, same values
-        e_end = e_start * e_dt
-        integral += e_start * tau * -em1_dt
-    else:
-        e_end = e_start * math.exp(-rest / tau)
-        integral += e_start * tau * -math.expm1(-rest / tau)
-    return c0 - e_end * d0, c1 - e_end * d1, c0 * dt - integral * d0, c1 * dt - integral * d1
+    e, g = _lag_error(e0, tau, a_max, dt, e_dt, em1_dt)
+    return c0 - e * d0, c1 - e * d1, c0 * dt - g * d0, c1 * dt - g * d1
 
 
 @njit(**_JIT)
 def _lag1(w0, c0, tau, a_max, dt, e_dt, em1_dt):
     """Exact step of the yaw-rate lag: (w', dx)."""
-    d0 = c0 - w0
-    e0 = math.sqrt(d0 * d0)
+    e0 = abs(c0 - w0)
     if e0 == 0.0:
         return c0, c0 * dt
-    d0 = d0 / e0
-    e_knee = a_max * tau
-    integral, rest, e_start = 0.0, dt, e0
-    if e0 > e_knee:
-        t1 = (e0 - e_knee) / a_max
-        if dt <= t1:
-            e1 = e0 - a_max * dt
-            return c0 - e1 * d0, c0 * dt - (e0 * dt - 0.5 * a_max * dt * dt) * d0
-        integral = e0 * t1 - 0.5 * a_max * t1 * t1
-        rest, e_start = dt - t1, e_knee
-    if rest == dt:  # the common case: exp(-dt / tau) and expm1 precomputed, same values
-        e_end = e_start * e_dt
-        integral += e_start * tau * -em1_dt
-    else:
-        e_end = e_start * math.exp(-rest / tau)
-        integral += e_start * tau * -math.expm1(-rest / tau)
-    return c0 - e_end * d0, c0 * dt - integral * d0
+    d0 = (c0 - w0) / e0
+    e, g = _lag_error(e0, tau, a_max, dt, e_dt, em1_dt)
+    return c0 - e * d0, c0 * dt - g * d0
 
 
 @njit(**_JIT)
