@@ -139,6 +139,16 @@ class ZebraZero:
         T_pe = make_transform(np.eye(3), (0.0, 0.0, self.params.L3))
         return self.fk_wrist(q) @ T_pe
 
+    def link_frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Frames 1, 2, 3 of Eq. (D.3) in the base b: ``T01, T02 = T01 T12, T03 = T02 T23``.
+
+        q: (6,) rad (only q1..q3 matter). Each (4, 4); translations in m. Frame 2's origin is
+        the elbow, frame 3's the wrist centre (its x axis along the forearm).
+        """
+        T01, T12, T23, _ = _link_transforms(self.params, self._q(q))
+        T02 = T01 @ T12
+        return T01, T02, T02 @ T23
+
     def link_origins(self, q: np.ndarray) -> np.ndarray:
         """(4, 3) points in frame b (m): shoulder (base origin), elbow, wrist centre, tool tip.
 

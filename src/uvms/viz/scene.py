@@ -27,7 +27,7 @@ from uvms.arms.zebra_zero import ZebraZero
 from uvms.frames import Mounting, T_wv
 from uvms.scenarios.schema import SurfaceSpec
 from uvms.sim.result import Result
-from uvms.spatial import make_transform, rot_x, rot_z
+from uvms.spatial import make_transform, skew
 
 __all__ = [
     "BODIES",
@@ -57,17 +57,11 @@ def arm_frames(arm: ZebraZero, q: np.ndarray) -> dict[str, np.ndarray]:
     Keys ``link1``, ``upper_arm``, ``forearm`` (frames 1, 2, 3 of Eq. D.3), ``wrist``
     (``fk_wrist``, Eq. D.4) and ``tool`` (``fk``, Eq. D.8).
     """
-    q = np.asarray(q, dtype=float)
-    L1, L2 = arm.params.L1, arm.params.L2
-    T_b1 = make_transform(rot_z(q[0]) @ rot_x(np.pi / 2), np.zeros(3))
-    T_12 = make_transform(rot_z(q[1]), rot_z(q[1]) @ np.array([L1, 0.0, 0.0]))
-    R_23 = rot_z(q[2] + np.pi / 2)
-    T_23 = make_transform(R_23, R_23 @ np.array([L2, 0.0, 0.0]))
-    T_b2 = T_b1 @ T_12
+    T_b1, T_b2, T_b3 = arm.link_frames(q)
     return {
         "link1": T_b1,
         "upper_arm": T_b2,
-        "forearm": T_b2 @ T_23,
+        "forearm": T_b3,
         "wrist": arm.fk_wrist(q),
         "tool": arm.fk(q),
     }
@@ -87,8 +81,7 @@ def rotation_y_to(d: np.ndarray) -> np.ndarray:
     c = float(y @ d)
     if c < -1.0 + 1e-12:
         return np.diag([1.0, -1.0, -1.0])  # half turn about x
-    v = np.cross(y, d)
-    V = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    V = skew(np.cross(y, d))  # Rodrigues' formula for the rotation of y onto d
     return np.eye(3) + V + V @ V / (1.0 + c)
 
 
