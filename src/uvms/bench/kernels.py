@@ -3,17 +3,17 @@
 ``kin_tool`` computes what the per-call kinematics benchmark asks of every implementation:
 the tool pose ``T_be``, the 6x6 geometric tool Jacobian in b (Eq. 2.15-2.18) and the
 manipulability ``|det J_p|`` (6.3), from the closed form of appendix D
-(:mod:`uvms.sim.compiled.zebra`), writing into caller-owned arrays (no allocation).
+(:mod:`uvms.kernels.zebra`), writing into caller-owned arrays (no allocation).
 """
 
 from __future__ import annotations
 
 from numba import njit
 
+from uvms.kernels.linalg import det3, mm, mv, skew
+from uvms.kernels.zebra import fk_wrist, jacobian_wrist
 from uvms.sim.compiled import layout as L
-from uvms.sim.compiled.linalg import det3, mm, mv, skew
 from uvms.sim.compiled.plant import _rk4_nu
-from uvms.sim.compiled.zebra import fk_wrist, jacobian_wrist
 
 __all__ = ["kin_tool", "kin_loop", "rov_loop"]
 

@@ -14,8 +14,7 @@ import math
 
 from numba import njit
 
-from uvms.sim.compiled import layout as L
-from uvms.sim.compiled.linalg import (
+from uvms.kernels.linalg import (
     add,
     cond3,
     cross,
@@ -30,8 +29,9 @@ from uvms.sim.compiled.linalg import (
     skew,
     sub,
 )
+from uvms.kernels.zebra import fk_wrist, jacobian_wrist, quaternion_error, wrist_ik
+from uvms.sim.compiled import layout as L
 from uvms.sim.compiled.plant import R_wv, _mat, _vec
-from uvms.sim.compiled.zebra import fk_wrist, jacobian_wrist, quaternion_error, wrist_ik
 
 __all__ = ["task_reference", "force_reference", "arm_step", "vehicle_step", "manipulability"]
 

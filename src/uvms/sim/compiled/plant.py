@@ -13,9 +13,9 @@ import math
 
 from numba import njit
 
+from uvms.kernels.linalg import add, cross, dot, mm, mtv, mv, sub
+from uvms.kernels.zebra import fk_wrist
 from uvms.sim.compiled import layout as L
-from uvms.sim.compiled.linalg import add, cross, dot, mm, mtv, mv, sub
-from uvms.sim.compiled.zebra import fk_wrist
 
 __all__ = ["measure", "plant_step", "R_wv"]
 

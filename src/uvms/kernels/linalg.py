@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from uvms.kernels.jit import kernel
 
 __all__ = [
     "mm",
@@ -34,10 +34,8 @@ __all__ = [
     "dls3_s",
 ]
 
-_JIT = {"cache": True, "fastmath": False, "nogil": True}
 
-
-@njit(**_JIT)
+@kernel
 def mm(A, B):
     """A @ B of two 3x3 matrices."""
     return (
@@ -53,25 +51,25 @@ def mm(A, B):
     )
 
 
-@njit(**_JIT)
+@kernel
 def tr(A):
     """A^T of a 3x3 matrix."""
     return (A[0], A[3], A[6], A[1], A[4], A[7], A[2], A[5], A[8])
 
 
-@njit(**_JIT)
+@kernel
 def mtm(A, B):
     """A^T @ B."""
     return mm(tr(A), B)
 
 
-@njit(**_JIT)
+@kernel
 def mmt(A, B):
     """A @ B^T."""
     return mm(A, tr(B))
 
 
-@njit(**_JIT)
+@kernel
 def mv(A, x):
     """A @ x, 3x3 times 3-vector."""
     return (
@@ -81,49 +79,49 @@ def mv(A, x):
     )
 
 
-@njit(**_JIT)
+@kernel
 def mtv(A, x):
     """A^T @ x."""
     return mv(tr(A), x)
 
 
-@njit(**_JIT)
+@kernel
 def cross(a, b):
     """a x b."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-@njit(**_JIT)
+@kernel
 def dot(a, b):
     """a . b."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@njit(**_JIT)
+@kernel
 def add(a, b):
     """a + b (3-vectors)."""
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-@njit(**_JIT)
+@kernel
 def sub(a, b):
     """a - b (3-vectors)."""
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@njit(**_JIT)
+@kernel
 def scale(k, a):
     """k a (scalar times 3-vector)."""
     return (k * a[0], k * a[1], k * a[2])
 
 
-@njit(**_JIT)
+@kernel
 def skew(a):
     """S(a) with S(a) b = a x b, as a 3x3 matrix."""
     return (0.0, -a[2], a[1], a[2], 0.0, -a[0], -a[1], a[0], 0.0)
 
 
-@njit(**_JIT)
+@kernel
 def det3(A):
     """det A of a 3x3 matrix (cofactors along the first row)."""
     return (
@@ -133,7 +131,7 @@ def det3(A):
     )
 
 
-@njit(**_JIT)
+@kernel
 def solve3(A, b):
     """x with A x = b (3x3), Gaussian elimination with partial pivoting (as LAPACK's gesv).
 
@@ -165,7 +163,7 @@ def solve3(A, b):
     return (x0, x1, x2)
 
 
-@njit(**_JIT)
+@kernel
 def singular_extremes(A):
     """(sigma_min, sigma_max) of a 3x3 matrix: square roots of the extreme eigenvalues of A^T A.
 
@@ -192,20 +190,20 @@ def singular_extremes(A):
     return math.sqrt(max(lo, 0.0)), math.sqrt(max(hi, 0.0))
 
 
-@njit(**_JIT)
+@kernel
 def sigma_min3(A):
     """Smallest singular value of a 3x3 matrix (see :func:`singular_extremes`)."""
     return singular_extremes(A)[0]
 
 
-@njit(**_JIT)
+@kernel
 def cond3(A):
     """Condition number sigma_max / sigma_min of a 3x3 matrix (inf when singular)."""
     lo, hi = singular_extremes(A)
     return hi / lo if lo > 0 else math.inf
 
 
-@njit(**_JIT)
+@kernel
 def dls3(A, b, sigma_min, lambda_max):
     """(x, damped) of :func:`uvms.control.kinematic.dls_solve` for a 3x3 A.
 
@@ -217,7 +215,7 @@ def dls3(A, b, sigma_min, lambda_max):
     return dls3_s(A, b, sigma_min3(A), sigma_min, lambda_max)
 
 
-@njit(**_JIT)
+@kernel
 def dls3_s(A, b, s, sigma_min, lambda_max):
     """:func:`dls3` with A's smallest singular value ``s`` already known."""
     if s >= sigma_min or sigma_min == 0.0:

@@ -10,16 +10,13 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
-from uvms.sim.compiled.linalg import mm, mtm, mv
+from uvms.kernels.jit import kernel
+from uvms.kernels.linalg import mm, mtm, mv
 
 __all__ = ["fk_wrist", "R03", "jacobian_wrist", "wrist_ik", "rot_to_quat", "quaternion_error"]
 
-_JIT = {"cache": True, "nogil": True}
 
-
-@njit(**_JIT)
+@kernel
 def fk_wrist(q, L1, L2):
     """(R_bp, b_x_p): wrist rotation (9-tuple) and centre (m) in b, Eq. (D.3)-(D.5)."""
     c1, s1 = math.cos(q[0]), math.sin(q[0])
@@ -46,7 +43,7 @@ def fk_wrist(q, L1, L2):
     return mm(R03_, R36), x03
 
 
-@njit(**_JIT)
+@kernel
 def R03(q0, q1, q2):
     """Rotation of frame 3 into b, closed form of R01 R12 R23 (D.3)."""
     c1, s1 = math.cos(q0), math.sin(q0)
@@ -54,7 +51,7 @@ def R03(q0, q1, q2):
     return (-c1 * s23, -c1 * c23, s1, -s1 * s23, -s1 * c23, -c1, c23, -s23, 0.0)
 
 
-@njit(**_JIT)
+@kernel
 def jacobian_wrist(q, L1, L2):
     """(J11, J21, J22) of the wrist Jacobian ``[[J11, 0], [J21, J22]]`` in b (Eq. 2.17, 4.28).
 
@@ -82,7 +79,7 @@ def jacobian_wrist(q, L1, L2):
     return J11, J21, J22
 
 
-@njit(**_JIT)
+@kernel
 def _is_rotation(R):
     G = mtm(R, R)
     for i in range(9):
@@ -97,7 +94,7 @@ def _is_rotation(R):
     return det >= 0.0
 
 
-@njit(**_JIT)
+@kernel
 def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
     """(ok, q4, q5, q6) of :func:`uvms.arms.zebra_zero.wrist_ik` (rad).
 
@@ -152,7 +149,7 @@ def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
     return found, r4, r5, r6
 
 
-@njit(**_JIT)
+@kernel
 def rot_to_quat(R):
     """Unit quaternion (delta, e1, e2, e3), delta >= 0, of :func:`uvms.spatial.rot_to_quat`."""
     t = R[0] + R[4] + R[8]
@@ -177,7 +174,7 @@ def rot_to_quat(R):
     return (Q[0] / n, Q[1] / n, Q[2] / n, Q[3] / n)
 
 
-@njit(**_JIT)
+@kernel
 def quaternion_error(R, R_d):
     """``2 delta eps`` of ``Q_d Q^-1`` (3-tuple, rad), :func:`uvms.control.kinematic...`."""
     d2, x2, y2, z2 = rot_to_quat(R_d)

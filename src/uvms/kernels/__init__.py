@@ -1,0 +1,38 @@
+"""Every law of uvms, once: small numba kernels shared by the simulator, the runtime and the API.
+
+See ``docs/architecture.md`` for where each thesis equation lives. Kernels are compiled on
+first use and cached on disk. Numba checks only the timestamp of a kernel's own file, while a
+kernel inlines the kernels it calls from other modules: :func:`drop_stale_cache` therefore
+keys the whole cache on a hash of this package's sources and removes it when any changed.
+"""
+
+import hashlib
+from pathlib import Path
+
+__all__ = ["drop_stale_cache", "kernels_cached"]
+
+
+def drop_stale_cache(package_dir: Path) -> None:
+    """Delete numba's cached kernels in ``package_dir/__pycache__`` if any source changed."""
+    digest = hashlib.sha256()
+    for source in sorted(package_dir.glob("*.py")):
+        digest.update(source.name.encode() + b"\0" + source.read_bytes())
+    cache = package_dir / "__pycache__"
+    stamp = cache / "uvms-sources.sha256"
+    try:
+        if stamp.is_file() and stamp.read_text() == digest.hexdigest():
+            return
+        for cached in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
+            cached.unlink(missing_ok=True)
+        cache.mkdir(exist_ok=True)
+        stamp.write_text(digest.hexdigest())
+    except OSError:  # a read-only install: numba then caches in its user directory
+        pass
+
+
+def kernels_cached() -> bool:
+    """Whether the closed-loop kernel is in the on-disk cache (else the next run compiles)."""
+    return any((Path(__file__).parent / "__pycache__").glob("loop.run_ticks-*.nbi"))
+
+
+drop_stale_cache(Path(__file__).parent)

@@ -1,0 +1,59 @@
+"""The one decorator of every kernel, and the switch that runs the same kernels without numba.
+
+Every law of uvms is a small function in :mod:`uvms.kernels`, decorated with :func:`kernel`
+(``numba.njit`` with an on-disk cache, releasing the GIL). The simulator, the runtime nodes and
+the public classes all call these functions; nothing restates them in NumPy.
+
+:func:`jit_disabled` runs them as the plain Python they are written in (``engine="python"``:
+step through a law in a debugger, read a stack trace). Inside it, every kernel name that a
+module of :mod:`uvms.kernels` holds is rebound to the function's Python source
+(``Dispatcher.py_func``), so a kernel called from Python calls the others as Python too. It
+is not re-entrant across threads: one Python-mode run at a time per process (a lock says so).
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+import sys
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+
+from numba import njit
+from numba.core.registry import CPUDispatcher
+
+__all__ = ["kernel", "jit_disabled"]
+
+_PACKAGE = "uvms.kernels"
+_LOCK = threading.Lock()
+
+
+def kernel(fn: Callable) -> Callable:
+    """Compile ``fn`` with numba (nopython, cached on disk, no GIL): one law, one place."""
+    return njit(cache=True, nogil=True)(fn)
+
+
+def _kernel_modules() -> list:
+    """Every module of :mod:`uvms.kernels`, imported."""
+    pkg = importlib.import_module(_PACKAGE)
+    for info in pkgutil.iter_modules(pkg.__path__):
+        importlib.import_module(f"{_PACKAGE}.{info.name}")
+    return [m for name, m in sys.modules.items() if name.startswith(_PACKAGE + ".") and m]
+
+
+@contextmanager
+def jit_disabled() -> Iterator[None]:
+    """Within the block, kernels run as Python (their ``py_func``), calling each other so."""
+    with _LOCK:
+        swapped = []
+        for module in _kernel_modules():
+            for name, obj in list(vars(module).items()):
+                if isinstance(obj, CPUDispatcher):
+                    swapped.append((module, name, obj))
+                    setattr(module, name, obj.py_func)
+        try:
+            yield
+        finally:
+            for module, name, obj in swapped:
+                setattr(module, name, obj)
