@@ -181,10 +181,11 @@ def scenario_from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Scenario
 # --- files ---------------------------------------------------------------------------------
 
 
-def _read(name_or_path: str | os.PathLike[str]) -> tuple[str, str, str]:
-    """(text, source for messages, default name) of a built-in or a file."""
+def _read(name_or_path: str | os.PathLike[str]) -> tuple[str, str, str, Path | None]:
+    """(text, source for messages, default name, folder or None) of a built-in or a file."""
     if isinstance(name_or_path, str) and name_or_path in BUILTIN_SECTIONS:
-        return builtin_path(name_or_path).read_text("utf-8"), f"{name_or_path}.toml", name_or_path
+        text = builtin_path(name_or_path).read_text("utf-8")
+        return text, f"{name_or_path}.toml", name_or_path, None
     path = Path(name_or_path)
     try:
         if path.is_dir() and (path / "scenario.toml").is_file():  # the DIR of an earlier run
@@ -198,7 +199,7 @@ def _read(name_or_path: str | os.PathLike[str]) -> tuple[str, str, str]:
             f"(built-ins: {', '.join(builtin_names())})"
         )
     try:
-        return path.read_text("utf-8"), str(path), path.stem
+        return path.read_text("utf-8"), str(path), path.stem, path.resolve().parent
     except (OSError, UnicodeDecodeError) as exc:
         raise ValueError(f"{path}: cannot read: {exc}") from None
 
@@ -207,9 +208,10 @@ def load_scenario_dict(name_or_path: str | os.PathLike[str]) -> tuple[dict[str, 
     """The parsed (unvalidated) table of a built-in or a file, and its source for messages.
 
     A file without a ``name`` key gets the file's stem as its name. An empty file (nothing
-    but blanks and comments) is an error, not the default scenario.
+    but blanks and comments) is an error, not the default scenario. A relative ``arm.urdf``
+    is made absolute against the file's folder.
     """
-    text, source, default_name = _read(name_or_path)
+    text, source, default_name, folder = _read(name_or_path)
     try:
         d = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:  # the message gives "(at line L, column C)"
@@ -217,7 +219,16 @@ def load_scenario_dict(name_or_path: str | os.PathLike[str]) -> tuple[dict[str, 
     if not d:
         raise ValueError(f"{source}: empty scenario file (no keys)")
     d.setdefault("name", default_name)
+    if folder is not None:
+        _absolute_urdf(d, folder)
     return d, source
+
+
+def _absolute_urdf(d: dict[str, Any], folder: Path) -> None:
+    """Make a relative string ``arm.urdf`` of ``d`` absolute against ``folder``, in place."""
+    arm = d.get("arm")
+    if isinstance(arm, dict) and isinstance(arm.get("urdf"), str) and arm["urdf"]:
+        arm["urdf"] = str(folder / Path(arm["urdf"]).expanduser())
 
 
 def load_scenario(name_or_path: str | os.PathLike[str]) -> Scenario:
@@ -316,7 +327,9 @@ def load_scenario_with_overrides(
     scenario = scenario_from_dict(d, source)
     if not assignments:
         return scenario
-    return scenario_from_dict(apply_overrides(d, assignments), f"{source} with overrides")
+    d = apply_overrides(d, assignments)
+    _absolute_urdf(d, Path.cwd())  # a path given on the command line: from the working folder
+    return scenario_from_dict(d, f"{source} with overrides")
 
 
 # --- Scenario -> dict / TOML ---------------------------------------------------------------

@@ -187,6 +187,14 @@ class ArmSpec:
     blocks (J11 - S(r) J21 and J22 in open loop, J11 and J22 closed loop, the tool's J for
     the coupled law) the command is scaled down linearly, to 0.1 at ``cond_stop``, where the
     arm stops with a fault. The thesis's runs stay below 15 (q* has 2.5).
+
+    The arm: without ``urdf``, the Zebra-Zero in closed form (appendix D). ``urdf``: the path
+    of a URDF file (relative to the scenario file's folder, or absolute; a relative path given
+    by ``--set`` is relative to the working directory), with the chain from ``base_link``
+    (frame b, mounted as T_vb of D.2) to ``tip_link`` (the tool tip e), both required with
+    ``urdf``; ``wrist_link`` the wrist centre p of a spherical wrist (the decoupled law needs
+    it), or omitted. The package's own file is ``uvms/data/zebra_zero.urdf`` (links
+    ``base_link``, ``wrist_link``, ``tool_link``).
     """
 
     period_s: float = 0.007
@@ -209,9 +217,24 @@ class ArmSpec:
     sensor_max_bad_frames: int = 3
     cond_slow: float = 100.0
     cond_stop: float = 1000.0
+    urdf: str | None = None
+    base_link: str | None = None
+    tip_link: str | None = None
+    wrist_link: str | None = None
 
     def __post_init__(self) -> None:
         _set(self, "period_s", _validate.positive("period_s", self.period_s))
+        if self.urdf is not None and (not isinstance(self.urdf, str) or not self.urdf):
+            raise ValueError(f"urdf: expected a path to a URDF file, got {self.urdf!r}")
+        for name in ("base_link", "tip_link", "wrist_link"):
+            value = getattr(self, name)
+            if value is not None and (not isinstance(value, str) or not value):
+                raise ValueError(f"{name}: expected a link name, got {value!r}")
+            if value is not None and self.urdf is None:
+                raise ValueError(f"{name}: a link of arm.urdf; set urdf too")
+        for name in ("base_link", "tip_link"):
+            if self.urdf is not None and getattr(self, name) is None:
+                raise ValueError(f"{name}: required with urdf (the chain's first and last link)")
         _set(self, "force_limit_n", _validate.positive("force_limit_n", self.force_limit_n))
         n_bad = self.sensor_max_bad_frames
         if isinstance(n_bad, bool) or not isinstance(n_bad, int) or n_bad < 0:
