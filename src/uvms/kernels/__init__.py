@@ -12,10 +12,16 @@ from pathlib import Path
 __all__ = ["drop_stale_cache", "kernels_cached"]
 
 
-def drop_stale_cache(package_dir: Path) -> None:
-    """Delete numba's cached kernels in ``package_dir/__pycache__`` if any source changed."""
+# modules outside this package whose constants the kernels freeze when they compile: the log's
+# column order, the fault codes, the schema's declared choices (the kernels' option codes)
+_FROZEN = ("signals.py", "faults.py", "scenarios/schema.py")
+
+
+def drop_stale_cache(package_dir: Path, also: tuple[Path, ...] = ()) -> None:
+    """Delete numba's cached kernels in ``package_dir/__pycache__`` if any source changed:
+    the package's own ``*.py`` or the files ``also`` (whose constants the kernels freeze)."""
     digest = hashlib.sha256()
-    for source in sorted(package_dir.glob("*.py")):
+    for source in [*sorted(package_dir.glob("*.py")), *also]:
         digest.update(source.name.encode() + b"\0" + source.read_bytes())
     cache = package_dir / "__pycache__"
     stamp = cache / "uvms-sources.sha256"
@@ -35,4 +41,6 @@ def kernels_cached() -> bool:
     return any((Path(__file__).parent / "__pycache__").glob("loop.run_ticks-*.nbi"))
 
 
-drop_stale_cache(Path(__file__).parent)
+drop_stale_cache(
+    Path(__file__).parent, tuple(Path(__file__).parent.parent / f for f in _FROZEN)
+)

@@ -29,9 +29,20 @@ _PACKAGE = "uvms.kernels"
 _LOCK = threading.Lock()
 
 
-def kernel(fn: Callable) -> Callable:
-    """Compile ``fn`` with numba (nopython, cached on disk, no GIL): one law, one place."""
-    return njit(cache=True, nogil=True)(fn)
+def kernel(fn: Callable | None = None, *, inline: bool = False) -> Callable:
+    """Compile ``fn`` with numba (nopython, cached on disk, no GIL): one law, one place.
+
+    Division by zero follows IEEE 754 (inf, NaN) as in NumPy, not Python's exception; the
+    kernels guard the divisions that matter, so that they also run as Python.
+    ``@kernel(inline=True)`` inlines the function into its compiled callers (numba does not
+    inline a call that returns nested tuples by itself; each such call costs about 100 ns).
+    """
+    options = {"cache": True, "nogil": True, "error_model": "numpy"}
+    if inline:
+        options["inline"] = "always"
+    if fn is None:
+        return njit(**options)
+    return njit(**options)(fn)
 
 
 def _kernel_modules() -> list:

@@ -135,7 +135,7 @@ def det3(A):
 def solve3(A, b):
     """x with A x = b (3x3), Gaussian elimination with partial pivoting (as LAPACK's gesv).
 
-    A singular A gives non-finite entries (the caller checks finiteness), never an exception.
+    An exactly singular A gives NaN entries (the caller checks finiteness), never an exception.
     """
     a00, a01, a02, a10, a11, a12, a20, a21, a22 = A
     b0, b1, b2 = b
@@ -144,6 +144,9 @@ def solve3(A, b):
         a00, a01, a02, b0, a10, a11, a12, b1 = a10, a11, a12, b1, a00, a01, a02, b0
     elif abs(a20) > abs(a00):
         a00, a01, a02, b0, a20, a21, a22, b2 = a20, a21, a22, b2, a00, a01, a02, b0
+    nan = (math.nan, math.nan, math.nan)
+    if a00 == 0.0:
+        return nan
     l1 = a10 / a00
     l2 = a20 / a00
     a11 -= l1 * a01
@@ -154,9 +157,13 @@ def solve3(A, b):
     b2 -= l2 * b0
     if abs(a21) > abs(a11):
         a11, a12, b1, a21, a22, b2 = a21, a22, b2, a11, a12, b1
+    if a11 == 0.0:
+        return nan
     l3 = a21 / a11
     a22 -= l3 * a12
     b2 -= l3 * b1
+    if a22 == 0.0:
+        return nan
     x2 = b2 / a22
     x1 = (b1 - a12 * x2) / a11
     x0 = (b0 - a01 * x1 - a02 * x2) / a00

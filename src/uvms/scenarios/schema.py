@@ -11,7 +11,8 @@ prefixes the dotted path of the table.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from typing import Any
 
 from uvms import _validate
 
@@ -38,10 +39,19 @@ def _vec(name: str, value: object, n: int) -> tuple[float, ...]:
     return tuple(float(v) for v in _validate.vector(name, value, n))
 
 
-def _choice(name: str, value: object, options: tuple[str, ...]) -> str:
+def _options(*choices: str, default: str | None = None) -> Any:
+    """A string field whose value is one of ``choices`` (default: the first), declared on the
+    field (``metadata["choices"]``): the validation here and the kernels' integer codes
+    (:mod:`uvms.kernels.records`: the index in this tuple) both read it."""
+    first = choices[0] if default is None else default
+    return field(default=first, metadata={"choices": choices})
+
+
+def _check_option(obj: object, name: str) -> None:
+    options = next(f.metadata["choices"] for f in fields(obj) if f.name == name)  # type: ignore
+    value = getattr(obj, name)
     if value not in options:
         raise ValueError(f"{name}: expected one of {', '.join(options)}, got {value!r}")
-    return str(value)
 
 
 def _set(obj: object, name: str, value: object) -> None:
@@ -71,14 +81,14 @@ class SurfaceSpec:
     the kind does not use must be absent.
     """
 
-    kind: str = "none"
+    kind: str = _options("none", "plane", "cylinder")
     point: tuple[float, float, float] | None = None
     normal: tuple[float, float, float] | None = None
     axis: tuple[float, float, float] | None = None
     radius: float | None = None
 
     def __post_init__(self) -> None:
-        _choice("kind", self.kind, ("none", "plane", "cylinder"))
+        _check_option(self, "kind")
         need, forbid = {
             "none": ((), ("point", "normal", "axis", "radius")),
             "plane": (("point", "normal"), ("axis", "radius")),
@@ -116,7 +126,7 @@ class TimingSpec:
 
     t_start_s: float = 0.0
     t_end_s: float = 20.0
-    profile: str = "trapezoid"
+    profile: str = _options("cycloidal", "quintic", "trapezoid", default="trapezoid")
     ramp_s: float = 3.0
 
     def __post_init__(self) -> None:
@@ -124,7 +134,7 @@ class TimingSpec:
         _set(self, "t_end_s", _validate.finite_scalar("t_end_s", self.t_end_s))
         if self.t_end_s <= self.t_start_s:
             raise ValueError(f"t_end_s: must be > t_start_s ({self.t_start_s}), got {self.t_end_s}")
-        _choice("profile", self.profile, ("cycloidal", "quintic", "trapezoid"))
+        _check_option(self, "profile")
         _set(self, "ramp_s", _validate.non_negative("ramp_s", self.ramp_s))
         if self.profile == "trapezoid" and self.ramp_s == 0.0:
             raise ValueError("ramp_s: must be > 0 for a trapezoid (continuous velocity)")
@@ -143,19 +153,19 @@ class TaskSpec:
     control. force_ramp_s: the force reference rises from 0 over this time (raised cosine).
     """
 
-    kind: str = "hold"
+    kind: str = _options("hold", "line", "circle")
     displacement_m: tuple[float, float, float] = (0.0, -0.5, 0.0)
     turns: float = 1.0
-    direction: str = "ccw"
+    direction: str = _options("ccw", "cw")
     timing: TimingSpec = field(default_factory=TimingSpec)
     force_n: float = 0.0
     force_ramp_s: float = 0.0
 
     def __post_init__(self) -> None:
-        _choice("kind", self.kind, ("hold", "line", "circle"))
+        _check_option(self, "kind")
         _set(self, "displacement_m", _vec("displacement_m", self.displacement_m, 3))
         _set(self, "turns", _validate.positive("turns", self.turns))
-        _choice("direction", self.direction, ("ccw", "cw"))
+        _check_option(self, "direction")
         _set(self, "force_n", _validate.non_negative("force_n", self.force_n))
         _set(self, "force_ramp_s", _validate.non_negative("force_ramp_s", self.force_ramp_s))
 
@@ -198,19 +208,19 @@ class ArmSpec:
     """
 
     period_s: float = 0.007
-    law: str = "decoupled"
-    frame: str = "wrist"
+    law: str = _options("decoupled", "coupled")
+    frame: str = _options("wrist", "world", "surface")
     selection: tuple[float, float, float] = (0.0, 0.0, 1.0)
     position: Gains = field(default_factory=lambda: Gains((15, 15, 0), (0.14142,) * 2 + (0,)))
     force: Gains = field(default_factory=lambda: Gains((0, 0, -0.05), (0, 0, 0.1)))
     velocity_feedforward: bool = True
-    orientation: str = "open_loop"
+    orientation: str = _options("open_loop", "rpy", "quaternion")
     orientation_gains: Gains = field(default_factory=lambda: Gains((15, 15, 15)))
     dls_sigma_min: float = 0.02
     dls_lambda_max: float = 0.02
     dls_wrist_sigma_min: float = 0.1
     dls_wrist_lambda_max: float = 0.1
-    joint_model: str = "ideal"
+    joint_model: str = _options("ideal", "first_order")
     joint_time_constant_s: float = 0.01
     qd_max_deg_s: tuple[float, ...] = (90.0,) * 6
     force_limit_n: float = 150.0
@@ -247,8 +257,8 @@ class ArmSpec:
             raise ValueError(f"cond_stop: must be > cond_slow ({lo}), got {hi!r}")
         _set(self, "cond_slow", lo)
         _set(self, "cond_stop", hi)
-        _choice("law", self.law, ("decoupled", "coupled"))
-        _choice("frame", self.frame, ("wrist", "world", "surface"))
+        _check_option(self, "law")
+        _check_option(self, "frame")
         if self.law == "coupled" and self.orientation == "open_loop":
             raise ValueError('law: "coupled" (4.23) needs orientation = "rpy" or "quaternion"')
         sel = _vec("selection", self.selection, 3)
@@ -259,11 +269,11 @@ class ArmSpec:
             raise ValueError(
                 f"velocity_feedforward: expected true or false, got {self.velocity_feedforward!r}"
             )
-        _choice("orientation", self.orientation, ("open_loop", "rpy", "quaternion"))
+        _check_option(self, "orientation")
         _set(self, "dls_sigma_min", _validate.non_negative("dls_sigma_min", self.dls_sigma_min))
         for name in ("dls_lambda_max", "dls_wrist_sigma_min", "dls_wrist_lambda_max"):
             _set(self, name, _validate.non_negative(name, getattr(self, name)))
-        _choice("joint_model", self.joint_model, ("ideal", "first_order"))
+        _check_option(self, "joint_model")
         _set(
             self,
             "joint_time_constant_s",
@@ -289,7 +299,7 @@ class VehicleSpec:
 
     period_s: float = 0.14
     gains: Gains = field(default_factory=lambda: Gains((100, 100, 50), (0, 0, 0), (2.5, 2.5, 2.5)))
-    posture: str = "thesis"
+    posture: str = _options("thesis", "optimal")
     hysteresis: bool = False
     w_low_ratio: float = 0.8
     w_high_ratio: float = 0.95
@@ -299,7 +309,7 @@ class VehicleSpec:
 
     def __post_init__(self) -> None:
         _set(self, "period_s", _validate.positive("period_s", self.period_s))
-        _choice("posture", self.posture, ("thesis", "optimal"))
+        _check_option(self, "posture")
         for name in ("hysteresis", "alignment"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name}: expected true or false, got {getattr(self, name)!r}")

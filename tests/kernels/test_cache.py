@@ -1,7 +1,7 @@
-"""The compiled engine's kernel cache is dropped whenever any source of the package changes
+"""The kernels' cache is dropped whenever any source of the package changes
 (numba alone checks only each kernel's own file, while the loop inlines all of them)."""
 
-from uvms.sim.compiled import _drop_stale_cache
+from uvms.kernels import drop_stale_cache as _drop_stale_cache
 
 
 def _kernels(cache):
@@ -22,4 +22,20 @@ def test_cache_is_kept_while_sources_stay_and_dropped_when_one_changes(tmp_path)
     assert _kernels(cache) == ["loop.run-1.py311.1.nbc", "loop.run-1.py311.nbi"]
     (tmp_path / "control.py").write_text("y = 3\n")  # another module than the kernel's own
     _drop_stale_cache(tmp_path)
+    assert _kernels(cache) == []
+
+
+def test_cache_is_dropped_when_a_frozen_outside_file_changes(tmp_path):
+    pkg, outside = tmp_path / "kernels", tmp_path / "signals.py"
+    pkg.mkdir()
+    (pkg / "loop.py").write_text("x = 1\n")
+    outside.write_text("COLUMNS = ('t',)\n")
+    cache = pkg / "__pycache__"
+    cache.mkdir()
+    _drop_stale_cache(pkg, (outside,))
+    (cache / "loop.run-1.py311.nbi").write_text("new")
+    _drop_stale_cache(pkg, (outside,))  # nothing changed: kept
+    assert _kernels(cache) == ["loop.run-1.py311.nbi"]
+    outside.write_text("COLUMNS = ('t', 'x')\n")  # a column the kernels index by position
+    _drop_stale_cache(pkg, (outside,))
     assert _kernels(cache) == []
