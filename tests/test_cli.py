@@ -35,6 +35,7 @@ def test_posture_rejects_q_outside_limits(tmp_path, capsys):
     assert "--q-deg" in err and "Traceback" not in err
 
 
+@pytest.mark.live
 def test_bad_arguments_exit_2_without_traceback(tmp_path):
     r = subprocess.run(
         [sys.executable, "-m", "uvms.cli", "posture", "--out", str(tmp_path), "--q-deg", "a"],
@@ -250,6 +251,7 @@ def test_progress_rewrites_one_line_on_a_terminal():
     assert f"\rcircle   43%  {86 / 200 * 55:.1f}/55.0 s\r" in text  # 43 % first at k = 86
 
 
+@pytest.mark.live
 def test_run_bad_set_exits_2_without_traceback_in_a_process(tmp_path):
     r = subprocess.run(
         [sys.executable, "-m", "uvms", "run", "line-contact", "--out", str(tmp_path)]

@@ -6,41 +6,33 @@ thesis's five cases and a report). Exit status: 0 on success, 2 on bad input (on
 the field or file), 1 otherwise (one line; ``UVMS_DEBUG=1`` shows the traceback).
 
 Output of ``run`` and ``reproduce`` (docs/safety.md): ``--out`` must be empty or new unless
-``--force``. Every file is written under a temporary name and renamed; the marker file
-``INCOMPLETE`` is written first and removed only once the run finished whole, when
-``manifest.json`` (``"complete": true``, each file's size and SHA-256) is written last. A run
-stopped early, failed or interrupted leaves ``INCOMPLETE`` saying why and a manifest with
-``"complete": false`` (or none at all).
+``--force``; it is marked ``INCOMPLETE`` until ``manifest.json`` lists every file written
+(:class:`uvms.outputs.OutputDir`).
 """
 
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import os
 import sys
-import time
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
 import numpy as np
 
 from uvms import __version__
-from uvms.atomic import write_text_atomic
+from uvms.outputs import OutputDir, write_scenario
 from uvms.scenarios import (
     BUILTIN_SECTIONS,
     Q_STAR_DEG,
     Scenario,
     builtin_names,
-    load_scenario_with_overrides,
-    scenario_to_toml,
 )
+from uvms.usage import UsageError, load_scenario_arg, one_line
 
-
-class UsageError(Exception):
-    """Bad input from the command line; reported in one line with exit status 2."""
+# UsageError is re-exported: command modules of other packages may still import it from here
+__all__ = ["Progress", "UsageError", "build_parser", "main"]
 
 
 class Progress:
@@ -72,16 +64,9 @@ class Progress:
             self.stream.flush()
 
 
-def _load(name_or_path: str, assignments: Sequence[str]) -> Scenario:
-    try:
-        return load_scenario_with_overrides(name_or_path, assignments)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
-
-
 def _simulate(scenario: Scenario, source: str, engine: str = "auto") -> Any:
-    from uvms.sim import simulate
-    from uvms.sim.compiled import kernels_cached, resolve_engine
+    from uvms.kernels import kernels_cached
+    from uvms.sim import resolve_engine, simulate
 
     try:
         engine = resolve_engine(engine, scenario)
@@ -102,124 +87,6 @@ def _simulate(scenario: Scenario, source: str, engine: str = "auto") -> Any:
         progress.done()
 
 
-MARKER = "INCOMPLETE"
-MANIFEST = "manifest.json"
-
-
-def _write_atomic(path: Path, text: str) -> Path:
-    """Write ``text`` to ``path`` whole, flushed to the disk (:mod:`uvms.atomic`)."""
-    return write_text_atomic(path, text, sync=True)
-
-
-def _files(out: Path) -> dict[str, tuple[int, int]]:
-    """Relative path -> (size, mtime_ns) of every file under ``out``."""
-    return {
-        p.relative_to(out).as_posix(): (p.stat().st_size, p.stat().st_mtime_ns)
-        for p in sorted(out.rglob("*"))
-        if p.is_file()
-    }
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with path.open("rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-class OutputDir:
-    """The ``--out`` folder of one command: refused when not empty (unless ``force``), marked
-    ``INCOMPLETE`` from the start, and given ``manifest.json`` at :meth:`finish`.
-
-    Used as a context manager: an exception (Ctrl-C included) leaves ``INCOMPLETE`` saying
-    so, and no manifest.
-    """
-
-    def __init__(self, out: str, force: bool, how: str) -> None:
-        self.out, self.how = Path(out), how
-        if self.out.exists() and not self.out.is_dir():
-            raise UsageError(f"--out: {self.out} exists and is not a directory")
-        if self.out.is_dir() and any(self.out.iterdir()) and not force:
-            raise UsageError(f"--out: {self.out} is not empty (add --force to write over it)")
-        try:
-            self.out.mkdir(parents=True, exist_ok=True)
-            if force:
-                self._remove_previous()
-            self._mark("running: started " + time.strftime("%Y-%m-%dT%H:%M:%S%z"))
-        except OSError as exc:
-            raise UsageError(f"--out: cannot write to {self.out}: {exc.strerror or exc}") from None
-        self.before = _files(self.out)
-
-    def _remove_previous(self) -> None:
-        """With --force: the files an earlier uvms run listed in its manifest, and the manifest."""
-        manifest = self.out / MANIFEST
-        try:
-            listed = json.loads(manifest.read_text("utf-8")).get("files", {})
-        except (OSError, ValueError, AttributeError):
-            listed = {}
-        root = self.out.resolve()
-        for name in listed if isinstance(listed, dict) else ():
-            path = (self.out / str(name)).resolve()
-            if path.is_relative_to(root) and path != root and path.is_file():
-                path.unlink()
-        manifest.unlink(missing_ok=True)
-
-    def _mark(self, status: str) -> None:
-        _write_atomic(
-            self.out / MARKER,
-            f"This output is not complete: {status}\nCommand: {self.how}\n"
-            "A finished run removes this file and writes manifest.json.\n",
-        )
-
-    def __enter__(self) -> OutputDir:
-        return self
-
-    def __exit__(self, kind: type | None, exc: BaseException | None, tb: object) -> None:
-        if exc is None:
-            return
-        what = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
-        try:
-            self._mark(f"{what}: {type(exc).__name__}: {_one_line(exc)}")
-        except OSError:
-            pass
-
-    def finish(self, complete: bool, reason: str, runs: dict[str, Any] | None = None) -> None:
-        """Write the manifest (the files this command wrote) and, if complete, drop the marker."""
-        now = _files(self.out)
-        written = sorted(
-            name
-            for name, stat in now.items()
-            if name not in (MARKER, MANIFEST) and self.before.get(name) != stat
-        )
-        manifest = {
-            "complete": complete,
-            "stop_reason": reason,
-            "command": self.how,
-            "uvms": __version__,
-            "runs": runs or {},
-            "files": {
-                name: {"bytes": now[name][0], "sha256": _sha256(self.out / name)}
-                for name in written
-            },
-        }
-        if not complete:
-            self._mark(f"stopped early: {reason}")
-        _write_atomic(self.out / MANIFEST, json.dumps(manifest, indent=2) + "\n")
-        if complete:
-            (self.out / MARKER).unlink(missing_ok=True)
-
-
-def _write_scenario(scenario: Scenario, path: Path, how: str) -> Path:
-    how = " ".join(how.split())  # a comment line, whatever the --set values hold
-    header = (
-        f"# The resolved scenario of `{how}` (uvms {__version__}),\n"
-        f"# every value written out, defaults included. Re-run it with\n"
-        f"# uvms run {path}\n\n"
-    )
-    return _write_atomic(path, header + scenario_to_toml(scenario))
-
-
 def _stopped(name: str, result: Any) -> bool:
     if result.complete:
         return False
@@ -229,17 +96,17 @@ def _stopped(name: str, result: Any) -> bool:
 
 def _list(args: argparse.Namespace) -> int:
     for name in builtin_names():
-        scenario = _load(name, ())
+        scenario = load_scenario_arg(name, ())
         print(f"{name:<14} {BUILTIN_SECTIONS[name]:<6} {scenario.description}")
     return 0
 
 
 def _run(args: argparse.Namespace) -> int:
-    scenario = _load(args.scenario, args.set)
+    scenario = load_scenario_arg(args.scenario, args.set)
     how = " ".join(["uvms run", args.scenario] + [f"--set {a}" for a in args.set])
     with OutputDir(args.out, args.force, how) as output:
         out = output.out
-        written = [_write_scenario(scenario, out / "scenario.toml", how)]
+        written = [write_scenario(scenario, out / "scenario.toml", how)]
         result = _simulate(scenario, args.scenario, args.engine)
         written.insert(0, result.to_csv(out / "signals.csv"))
         from uvms.viz import write_replay
@@ -265,7 +132,8 @@ def _reproduce(args: argparse.Namespace) -> int:
                 f"--only: {name!r} is not a built-in scenario (built-ins: "
                 f"{', '.join(builtin_names())})"
             )
-    scenarios = {name: _load(name, args.set) for name in names}  # all checked before any run
+    # every scenario is checked before any run
+    scenarios = {name: load_scenario_arg(name, args.set) for name in names}
     how_all = " ".join(
         ["uvms reproduce"]
         + [f"--only {n}" for n in args.only or ()]
@@ -279,7 +147,7 @@ def _reproduce(args: argparse.Namespace) -> int:
             run_dir = out / name
             run_dir.mkdir(parents=True, exist_ok=True)
             how = " ".join(["uvms reproduce --only", name] + [f"--set {a}" for a in args.set])
-            _write_scenario(scenario, run_dir / "scenario.toml", how)
+            write_scenario(scenario, run_dir / "scenario.toml", how)
             results[name] = _simulate(scenario, name, args.engine)
             csv_path = results[name].to_csv(run_dir / "signals.csv")
             print(f"{name}: {len(results[name].data)} rows, wrote {csv_path}")
@@ -383,7 +251,7 @@ def build_parser() -> argparse.ArgumentParser:
     engines = ("auto", "compiled", "python")
     engine_help = (
         "auto (default): the compiled numba loop where the scenario allows, else python; "
-        "python: the readable reference loop"
+        "python: the same kernels with the JIT off (slow; for stepping through in a debugger)"
     )
     p = sub.add_parser("run", help="run one scenario: signals.csv, scenario.toml, figures")
     p.add_argument("scenario", help=f"a built-in ({', '.join(builtin_names())}) or a .toml file")
@@ -419,7 +287,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except UsageError as exc:
-        print(f"uvms: error: {_one_line(exc)}", file=sys.stderr)
+        print(f"uvms: error: {one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("uvms: interrupted", file=sys.stderr)
@@ -427,13 +295,9 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:
         if os.environ.get("UVMS_DEBUG") == "1":
             raise
-        print(f"uvms: error: {type(exc).__name__}: {_one_line(exc)}", file=sys.stderr)
+        print(f"uvms: error: {type(exc).__name__}: {one_line(exc)}", file=sys.stderr)
         print("run with UVMS_DEBUG=1 for a traceback", file=sys.stderr)
         return 1
-
-
-def _one_line(exc: BaseException) -> str:
-    return " ".join(str(exc).split("\n"))
 
 
 if __name__ == "__main__":

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from uvms.kernels import orientation, reaction, zebra
+
 __all__ = [
     "skew",
     "unskew",
@@ -93,6 +95,14 @@ def rpy_to_rot(rpy: np.ndarray) -> np.ndarray:
     )
 
 
+def _mat9(R: np.ndarray) -> tuple[float, ...]:
+    """A (3, 3) matrix as the row-major 9-tuple of the kernels (ValueError if not (3, 3))."""
+    R = np.asarray(R, dtype=float)
+    if R.shape != (3, 3):
+        raise ValueError(f"R: expected a (3, 3) matrix, got shape {R.shape}")
+    return tuple(float(v) for v in R.ravel())
+
+
 def rot_to_rpy(R: np.ndarray, branch: int = 0) -> np.ndarray:
     """RPY angles ``(psi, theta, phi)`` (rad) of a rotation matrix (Eq. B.3, B.4).
 
@@ -101,34 +111,11 @@ def rot_to_rpy(R: np.ndarray, branch: int = 0) -> np.ndarray:
     through :func:`rpy_to_rot`. At the representation singularity cos(theta) = 0 only
     ``phi - psi`` (theta = pi/2) or ``phi + psi`` (theta = -pi/2) is defined; this function then
     sets psi = 0 and puts the whole rotation in phi, so the round trip still holds.
-    Returns (3,).
+    Returns (3,). The law is the kernel :func:`uvms.kernels.orientation.rot_to_rpy`.
     """
-    R = np.asarray(R, dtype=float)
     if branch not in (0, 1):
         raise ValueError(f"branch: must be 0 or 1, got {branch!r}")
-    c_theta = np.hypot(R[2, 1], R[2, 2])
-    if c_theta < 1e-9:
-        # Gimbal lock: R = Rz(phi) Ry(+-pi/2) Rx(psi) depends on phi -+ psi only; take psi = 0.
-        theta = np.arctan2(-R[2, 0], 0.0)
-        phi = np.arctan2(-R[0, 1], R[1, 1])
-        if branch == 1:
-            # Same rotation reached with theta' = pi - theta, psi' = pi, phi' = phi + pi.
-            return _wrap(np.array([np.pi, np.pi - theta, phi + np.pi]))
-        return np.array([0.0, theta, phi])
-    if branch == 0:
-        psi = np.arctan2(R[2, 1], R[2, 2])  # (B.3a)
-        theta = np.arctan2(-R[2, 0], c_theta)  # (B.3b)
-        phi = np.arctan2(R[1, 0], R[0, 0])  # (B.3c)
-    else:
-        psi = np.arctan2(-R[2, 1], -R[2, 2])  # (B.4a)
-        theta = np.arctan2(-R[2, 0], -c_theta)  # (B.4b)
-        phi = np.arctan2(-R[1, 0], -R[0, 0])  # (B.4c)
-    return np.array([psi, theta, phi])
-
-
-def _wrap(angles: np.ndarray) -> np.ndarray:
-    """Wrap angles (rad) into (-pi, pi]."""
-    return np.pi - np.mod(np.pi - angles, 2.0 * np.pi)
+    return np.array(orientation.rot_to_rpy(_mat9(R), branch))
 
 
 def rpy_rate_jacobian(rpy: np.ndarray) -> np.ndarray:
@@ -136,21 +123,14 @@ def rpy_rate_jacobian(rpy: np.ndarray) -> np.ndarray:
 
     rpy: (3,) angles (psi, theta, phi) of ``R_ij`` (rad); omega: angular velocity of frame j
     relative to i, written in frame i (rad/s). Returns (3, 3). Singular at cos(theta) = 0, where
-    it raises ``ValueError``.
+    it raises ``ValueError``. The law is the kernel
+    :func:`uvms.kernels.orientation.rpy_rate_jacobian`.
     """
-    _psi, theta, phi = np.asarray(rpy, dtype=float)
-    c_theta = np.cos(theta)
-    if abs(c_theta) < 1e-12:
+    psi, theta, phi = (float(v) for v in np.asarray(rpy, dtype=float))
+    J_R, ok = orientation.rpy_rate_jacobian((psi, theta, phi))
+    if not ok:
         raise ValueError("rpy: pitch theta is at +-pi/2, where the RPY rate Jacobian is singular")
-    cph, sph, t_theta = np.cos(phi), np.sin(phi), np.tan(theta)
-    # omega = E(rpy) rpy_dot with E = [Rz Ry e_x, Rz e_y, e_z]; J_R = E^-1.
-    return np.array(
-        [
-            [cph / c_theta, sph / c_theta, 0.0],
-            [-sph, cph, 0.0],
-            [cph * t_theta, sph * t_theta, 1.0],
-        ]
-    )
+    return np.array(J_R).reshape(3, 3)
 
 
 def quat_to_rot(Q: np.ndarray) -> np.ndarray:
@@ -177,30 +157,12 @@ def rot_to_quat(R: np.ndarray) -> np.ndarray:
 
     R: (3, 3). Returns (4,). Eq. (C.5) as printed takes each |eps_k| from a diagonal combination
     and its sign from ``sign(r_kj - r_jk)``; that sign is zero at rotations by pi, where the
-    printed formula loses the relative signs of eps. This implementation computes the largest of
-    the four squared components from the diagonal (as C.5 does) and the others from the
-    off-diagonal sums and differences (Shepperd's method), which agrees with (C.5) wherever (C.5)
-    is defined and stays exact at pi.
+    printed formula loses the relative signs of eps. The kernel
+    :func:`uvms.kernels.zebra.rot_to_quat` computes the largest of the four squared components
+    from the diagonal (as C.5 does) and the others from the off-diagonal sums and differences
+    (Shepperd's method), which agrees with (C.5) wherever (C.5) is defined and stays exact at pi.
     """
-    R = np.asarray(R, dtype=float)
-    tr = R[0, 0] + R[1, 1] + R[2, 2]
-    squares = np.array(
-        [tr + 1.0, 1.0 + 2 * R[0, 0] - tr, 1.0 + 2 * R[1, 1] - tr, 1.0 + 2 * R[2, 2] - tr]
-    )
-    k = int(np.argmax(squares))
-    s = 0.5 * np.sqrt(max(squares[k], 0.0))  # |component k|
-    f = 0.25 / s
-    if k == 0:
-        Q = np.array([s, (R[2, 1] - R[1, 2]) * f, (R[0, 2] - R[2, 0]) * f, (R[1, 0] - R[0, 1]) * f])
-    elif k == 1:
-        Q = np.array([(R[2, 1] - R[1, 2]) * f, s, (R[0, 1] + R[1, 0]) * f, (R[0, 2] + R[2, 0]) * f])
-    elif k == 2:
-        Q = np.array([(R[0, 2] - R[2, 0]) * f, (R[0, 1] + R[1, 0]) * f, s, (R[1, 2] + R[2, 1]) * f])
-    else:
-        Q = np.array([(R[1, 0] - R[0, 1]) * f, (R[0, 2] + R[2, 0]) * f, (R[1, 2] + R[2, 1]) * f, s])
-    if Q[0] < 0.0:
-        Q = -Q
-    return Q / np.linalg.norm(Q)
+    return np.array(zebra.rot_to_quat(_mat9(R)))
 
 
 def quat_multiply(Q1: np.ndarray, Q2: np.ndarray) -> np.ndarray:
@@ -263,12 +225,17 @@ def wrench_transport_matrix(R_ia: np.ndarray, x_a_i: np.ndarray) -> np.ndarray:
 def transport_wrench(wrench_a: np.ndarray, R_ia: np.ndarray, x_a_i: np.ndarray) -> np.ndarray:
     """Carry a wrench ``[f; m]`` (N, N m) taken about point a in frame a to the origin of i.
 
-    Returns (6,) ``[R_ia f; x_a_i x (R_ia f) + R_ia m]``, written in frame i (Eq. 4.51).
+    Returns (6,) ``[R_ia f; x_a_i x (R_ia f) + R_ia m]``, written in frame i (Eq. 4.51): the
+    kernel :func:`uvms.kernels.reaction.tau_e`, which the plant uses for tau_E.
     """
-    wrench_a = np.asarray(wrench_a, dtype=float)
-    R_ia = np.asarray(R_ia, dtype=float)
-    f_i = R_ia @ wrench_a[:3]
-    return np.concatenate((f_i, np.cross(x_a_i, f_i) + R_ia @ wrench_a[3:]))
+    w = np.asarray(wrench_a, dtype=float)
+    if w.shape != (6,):
+        raise ValueError(f"wrench_a: expected shape (6,), got {w.shape}")
+    x = np.asarray(x_a_i, dtype=float)
+    if x.shape != (3,):
+        raise ValueError(f"x_a_i: expected shape (3,), got {x.shape}")
+    f_i, m_i = reaction.tau_e(_mat9(R_ia), tuple(float(v) for v in x), tuple(float(v) for v in w))
+    return np.array([*f_i, *m_i])
 
 
 def shift_jacobian(J: np.ndarray, R_ij: np.ndarray, r_i: np.ndarray) -> np.ndarray:

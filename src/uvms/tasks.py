@@ -4,6 +4,11 @@ A task gives, at time t, the desired tool pose and twist in the world frame w an
 pressing force: ``x_e^d``, ``x_dot_e^d`` (4.32), ``R_we^d`` and ``omega_e^d`` (4.43, 4.49),
 and ``f^d`` with its derivative (5.6). Paths start at the tool's initial pose; a timing
 profile s(t) in [0, 1] with continuous velocity moves along them.
+
+The profiles and paths are written once, in the kernels of :mod:`uvms.kernels.tasks`
+(:func:`~uvms.kernels.tasks.timing`, :func:`~uvms.kernels.tasks.task_reference`,
+:func:`~uvms.kernels.tasks.force_reference`) and :func:`uvms.kernels.chain.axis_rotation`
+(Rodrigues); the classes here hold a task's numbers and call them.
 """
 
 from __future__ import annotations
@@ -15,6 +20,9 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 from uvms import _validate
+from uvms.kernels import chain as chain_kernels
+from uvms.kernels import records
+from uvms.kernels import tasks as task_kernels
 from uvms.scenarios.schema import TaskSpec, TimingSpec
 
 __all__ = [
@@ -43,50 +51,44 @@ class Reference(NamedTuple):
     omega_w: np.ndarray
 
 
+def _t3(v) -> tuple[float, float, float]:
+    a = np.asarray(v, dtype=float).reshape(3)
+    return (float(a[0]), float(a[1]), float(a[2]))
+
+
+def _t9(R) -> tuple:
+    return tuple(float(v) for v in np.asarray(R, dtype=float).reshape(9))
+
+
 @dataclass(frozen=True)
 class Timing:
-    """Path parameter s(t) in [0, 1] and its rate (1/s), see :class:`TimingSpec`."""
+    """Path parameter s(t) in [0, 1] and its rate (1/s), see :class:`TimingSpec`
+    (:func:`uvms.kernels.tasks.timing`)."""
 
     spec: TimingSpec
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_record", records.record(self.spec))
+
     def __call__(self, t: float) -> tuple[float, float]:
         """(s, s_dot) at time t (s)."""
-        sp = self.spec
-        T = sp.t_end_s - sp.t_start_s
-        tau = (t - sp.t_start_s) / T
-        if tau <= 0.0:
-            return 0.0, 0.0
-        if tau >= 1.0:
-            return 1.0, 0.0
-        if sp.profile == "cycloidal":
-            return tau - math.sin(2 * math.pi * tau) / (2 * math.pi), (
-                1 - math.cos(2 * math.pi * tau)
-            ) / T
-        if sp.profile == "quintic":
-            return tau**3 * (10 - 15 * tau + 6 * tau**2), 30 * tau**2 * (1 - tau) ** 2 / T
-        return _trapezoid(t - sp.t_start_s, T, sp.ramp_s)
-
-
-def _trapezoid(t: float, T: float, r: float) -> tuple[float, float]:
-    """Constant speed v between two raised-cosine speed ramps of length r; s(T) = 1."""
-    v = 1.0 / (T - r)  # each ramp covers v r / 2
-    if r == 0.0:
-        return t * v, v
-    if t < r:
-        return v * (t / 2 - r / (2 * math.pi) * math.sin(math.pi * t / r)), v * (
-            1 - math.cos(math.pi * t / r)
-        ) / 2
-    if t <= T - r:
-        return v * (t - r / 2), v
-    s_end, s_dot = _trapezoid(T - t, T, r)
-    return 1.0 - s_end, s_dot
+        s, s_dot = task_kernels.timing(self._record, float(t))
+        return float(s), float(s_dot)
 
 
 def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
-    """Rotation by ``angle`` (rad) about the unit ``axis`` (3,), Rodrigues; returns (3, 3)."""
-    a = np.asarray(axis, dtype=float)
-    K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
-    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * (K @ K)
+    """Rotation by ``angle`` (rad) about the unit ``axis`` (3,), Rodrigues (2.3)
+    (:func:`uvms.kernels.chain.axis_rotation`); returns (3, 3)."""
+    R = chain_kernels.axis_rotation(_t3(axis), math.cos(angle), math.sin(angle))
+    return np.array(R).reshape(3, 3)
+
+
+def _reference(task_rec, x0, R0, c, a, angle: float, t: float) -> Reference:
+    x, x_dot, R, omega = task_kernels.task_reference(task_rec, x0, R0, c, a, angle, float(t))
+    return Reference(np.array(x), np.array(x_dot), np.array(R).reshape(3, 3), np.array(omega))
+
+
+_Z3 = (0.0, 0.0, 0.0)
 
 
 class Task(Protocol):
@@ -100,8 +102,11 @@ class HoldTask:
     x0_w: np.ndarray
     R0_we: np.ndarray
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_record", records.record(TaskSpec(kind="hold")))
+
     def __call__(self, t: float) -> Reference:
-        return Reference(self.x0_w, np.zeros(3), self.R0_we, np.zeros(3))
+        return _reference(self._record, _t3(self.x0_w), _t9(self.R0_we), _Z3, _Z3, 0.0, t)
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,10 +118,13 @@ class LineTask:
     displacement_w: np.ndarray
     timing: Timing
 
+    def __post_init__(self) -> None:
+        spec = TaskSpec(kind="line", displacement_m=_t3(self.displacement_w),
+                        timing=self.timing.spec)  # fmt: skip
+        object.__setattr__(self, "_record", records.record(spec))
+
     def __call__(self, t: float) -> Reference:
-        s, s_dot = self.timing(t)
-        d = self.displacement_w
-        return Reference(self.x0_w + s * d, s_dot * d, self.R0_we, np.zeros(3))
+        return _reference(self._record, _t3(self.x0_w), _t9(self.R0_we), _Z3, _Z3, 0.0, t)
 
 
 @dataclass(frozen=True, eq=False)
@@ -135,13 +143,13 @@ class CircleTask:
     angle_rad: float
     timing: Timing
 
+    def __post_init__(self) -> None:
+        spec = TaskSpec(kind="circle", timing=self.timing.spec)
+        object.__setattr__(self, "_record", records.record(spec))
+
     def __call__(self, t: float) -> Reference:
-        s, s_dot = self.timing(t)
-        alpha, alpha_dot = self.angle_rad * s, self.angle_rad * s_dot
-        R = axis_rotation(self.axis_w, alpha)
-        x = self.axis_point_w + R @ (self.x0_w - self.axis_point_w)
-        omega = alpha_dot * self.axis_w
-        return Reference(x, np.cross(omega, x - self.axis_point_w), R @ self.R0_we, omega)
+        return _reference(self._record, _t3(self.x0_w), _t9(self.R0_we), _t3(self.axis_point_w),
+                          _t3(self.axis_w), float(self.angle_rad), t)  # fmt: skip
 
 
 def force_reference(force_n: float, ramp_s: float, t: float) -> tuple[float, float]:
@@ -150,12 +158,8 @@ def force_reference(force_n: float, ramp_s: float, t: float) -> tuple[float, flo
     Rises from 0 to ``force_n`` as a raised cosine over ``ramp_s`` (a step when ramp_s = 0).
     In the wrist frame the desired force is ``(0, 0, -f)``: compression is negative.
     """
-    if ramp_s <= 0.0 or t >= ramp_s:
-        return force_n, 0.0
-    if t <= 0.0:
-        return 0.0, 0.0
-    x = math.pi * t / ramp_s
-    return force_n * (1 - math.cos(x)) / 2, force_n * math.pi * math.sin(x) / (2 * ramp_s)
+    f_d, f_d_dot = task_kernels.force_reference(float(force_n), float(ramp_s), float(t))
+    return float(f_d), float(f_d_dot)
 
 
 def task_from_spec(

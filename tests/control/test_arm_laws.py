@@ -31,12 +31,12 @@ def _pose(arm, q):
 def _run(arm, spec, ref, q0, n, wrench_fn=None, f_d=0.0):
     """Closed loop at the controller's period; returns (errors (n, 3), orientation errors, q)."""
     ctl = ArmController(arm, zenom_mounting(), spec, tip_stiffness=800.0)
-    ctl.reset()
+    st = ctl.init_state()
     q = np.array(q0, dtype=float)
     e_x, e_f, ori = [], [], []
     for _ in range(n):
         wrench = np.zeros(6) if wrench_fn is None else wrench_fn(q)
-        out = ctl.step(ArmInputs(q, ETA0, np.zeros(3), wrench, ref, f_d, 0.0))
+        st, out = ctl.step(st, ArmInputs(q, ETA0, np.zeros(3), wrench, ref, f_d, 0.0))
         e_x.append(out.e_x_r)
         e_f.append(out.e_f_r)
         ori.append(out.ori_err)
@@ -214,11 +214,11 @@ def test_unreachable_reference_uses_damped_least_squares_and_stays_finite():
     T0 = _pose(arm, Q_STAR)
     ref = Reference(T0[:3, 3] + np.array([0.5, 0.0, 0.0]), np.zeros(3), T0[:3, :3], np.zeros(3))
     ctl = ArmController(arm, zenom_mounting(), _spec(orientation="open_loop"), 800.0)
-    ctl.reset()
+    st = ctl.init_state()
     q = Q_STAR.copy()
     flags = []
     for _ in range(600):
-        out = ctl.step(ArmInputs(q, ETA0, np.zeros(3), np.zeros(6), ref))
+        st, out = ctl.step(st, ArmInputs(q, ETA0, np.zeros(3), np.zeros(6), ref))
         assert np.all(np.isfinite(out.u))
         flags.append((out.dls, out.limited))
         q = q + out.u * 0.007
@@ -236,14 +236,92 @@ def test_vehicle_motion_feed_forward_cancels_base_motion():
     T0 = _pose(arm, Q_STAR)
     ref = Reference(T0[:3, 3], np.zeros(3), T0[:3, :3], np.zeros(3))
     ctl = ArmController(arm, mounting, _spec(orientation="open_loop"), 800.0)
-    ctl.reset()
+    st = ctl.init_state()
     q, eta = Q_STAR.copy(), np.zeros(3)
     eta_dot = np.array([0.02, -0.03, 0.05])
     T = 0.007
     for _ in range(150):
-        out = ctl.step(ArmInputs(q, eta, eta_dot, np.zeros(6), ref))
+        st, out = ctl.step(st, ArmInputs(q, eta, eta_dot, np.zeros(6), ref))
         q, eta = q + out.u * T, eta + eta_dot * T
     x = pose_in_world(arm.fk(q), eta, mounting)[:3, 3]
     # without feed-forward the lag would be |v| / K = 0.036 / 15 = 2.4 mm; with it, the
     # residual is the one-period hold error only
     assert np.linalg.norm(x - ref.x_w) < 2e-4
+
+
+def test_a_new_state_forgets_the_surface_frame_of_the_previous_run():
+    """frame = "surface": without a normal the law keeps the last surface frame, and before
+    any, the wrist's. A new state (init_state) has none: it must start from the wrist frame,
+    not from the frame the controller's previous run ended with."""
+    arm, M = zebra_zero(), zenom_mounting()
+    spec = _spec(frame="surface")
+    ctl = ArmController(arm, M, spec, tip_stiffness=800.0)
+    T = _pose(arm, Q_STAR)
+    ref = Reference(T[:3, 3], np.zeros(3), T[:3, :3], np.zeros(3))
+    R_wp = pose_in_world(arm.fk_wrist(Q_STAR), ETA0, M)[:3, :3]
+
+    st = ctl.init_state()
+
+    def step(normal):
+        nonlocal st
+        st, out = ctl.step(st, ArmInputs(Q_STAR, ETA0, np.zeros(3), np.zeros(6), ref, 0.0,
+                                         0.0, normal))  # fmt: skip
+        return out
+
+    n_w = np.array([0.0, -1.0, 0.0])
+    R_s = step(n_w).R_wr
+    assert np.allclose(R_s[:, 2], -n_w)  # z of r presses into the surface
+    assert np.allclose(step(None).R_wr, R_s)  # no surface now: the last frame is kept
+    st = ctl.init_state()
+    assert np.allclose(step(None).R_wr, R_wp)  # a new run: the wrist's frame, not R_s
+    assert not np.allclose(R_wp, R_s)  # (the test would not tell them apart otherwise)
+
+
+def test_the_state_is_explicit_and_never_changed_in_place():
+    """step returns a new state and leaves the one given as it was: the same state stepped
+    twice gives the same command twice, and the integrators move only in the new state."""
+    arm, M = zebra_zero(), zenom_mounting()
+    ctl = ArmController(arm, M, _spec(orientation="open_loop",
+                                      position=Gains((15.0,) * 3, (1.0,) * 3)), 800.0)  # fmt: skip
+    T = _pose(arm, Q_STAR)
+    ref = Reference(T[:3, 3] + [0.0, 0.01, 0.0], np.zeros(3), T[:3, :3], np.zeros(3))
+    inp = ArmInputs(Q_STAR, ETA0, np.zeros(3), np.zeros(6), ref)
+    st0 = ctl.init_state()
+    before = st0.copy()
+    st1, out1 = ctl.step(st0, inp)
+    st1b, out1b = ctl.step(st0, inp)
+    assert np.array_equal(st0, before)  # untouched
+    assert np.array_equal(out1.u, out1b.u) and np.any(out1.u != 0.0)
+    integral = st1[0]["pid_x"]["integral"]
+    np.testing.assert_allclose(integral, out1.e_x_r * 0.007, rtol=1e-12)  # forward Euler (6.6)
+    assert np.all(st0[0]["pid_x"]["integral"] == 0.0)
+
+
+@pytest.mark.parametrize("law", ["decoupled", "coupled"])
+def test_the_urdf_chain_commands_what_the_closed_form_does(law):
+    """The package's zebra_zero.urdf as a serial chain (Pinocchio-built joint axes and
+    placements) against the Zebra-Zero in closed form (appendix D): the same commands to
+    1e-6 rad/s over a run of a hundred ticks, and the vehicle controller's manipulability."""
+    from uvms.control import VehicleController
+    from uvms.scenarios.schema import VehicleSpec
+
+    urdf = from_urdf(zebra_zero_urdf_path(), "base_link", "tool_link", wrist_link="wrist_link")
+    closed = zebra_zero()
+    T0 = _pose(closed, Q_STAR)
+    ref = Reference(T0[:3, 3] + np.array([0.01, 0.01, -0.01]), np.zeros(3),
+                    _rotated(T0[:3, :3], [0.0, 0.1, 0.05]), np.zeros(3))  # fmt: skip
+    spec = _spec(law=law, orientation="quaternion")
+    a = ArmController(closed, zenom_mounting(), spec, 800.0)
+    b = ArmController(urdf, zenom_mounting(), spec, 800.0)
+    sa, sb, q = a.init_state(), b.init_state(), Q_STAR.copy()
+    for _ in range(100):
+        inp = ArmInputs(q, ETA0, np.zeros(3), np.zeros(6), ref)
+        sa, oa = a.step(sa, inp)
+        sb, ob = b.step(sb, inp)
+        np.testing.assert_allclose(ob.u, oa.u, atol=1e-6, rtol=0)
+        q = q + oa.u * spec.period_s
+    assert np.linalg.norm(oa.e_x_r) < 0.5 * np.linalg.norm(ref.x_w - T0[:3, 3])  # it moved
+    va = VehicleController(closed, zenom_mounting(), VehicleSpec(), Q_STAR)
+    vb = VehicleController(urdf, zenom_mounting(), VehicleSpec(), Q_STAR)
+    assert vb.w_star == pytest.approx(va.w_star, rel=1e-9)
+    assert vb.manipulability(q) == pytest.approx(va.manipulability(q), rel=1e-9)

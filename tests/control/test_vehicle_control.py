@@ -1,4 +1,7 @@
-"""The vehicle controller: reference (4.48)-(4.50), hysteresis (6.5), alignment, PID (6.7)."""
+"""The vehicle controller: reference (4.48)-(4.50), hysteresis (6.5), alignment, PID (6.7).
+
+The controller's state is explicit (``state, out = ctl.step(state, inputs)``); :class:`_Run`
+carries it from step to step for these tests."""
 
 from __future__ import annotations
 
@@ -17,10 +20,28 @@ from uvms.tasks import Reference, axis_rotation
 Q_STAR = np.radians([0.0, 45.0, -180.0, 180.0, -45.0, 90.0])
 
 
-def _ctl(**kw) -> VehicleController:
-    c = VehicleController(zebra_zero(), zenom_mounting(), VehicleSpec(**kw), Q_STAR)
-    c.reset()
-    return c
+class _Run:
+    """A vehicle controller and its state carried between steps (the tests' convenience)."""
+
+    def __init__(self, ctl: VehicleController) -> None:
+        self.ctl, self.state = ctl, ctl.init_state()
+        self.w_star, self.manipulability = ctl.w_star, ctl.manipulability
+
+    def step(self, inp: VehicleInputs):
+        self.state, out = self.ctl.step(self.state, inp)
+        return out
+
+    def reset(self) -> None:
+        self.state = self.ctl.init_state()
+
+    def reference(self, ref: Reference, eta=(0.0, 0.0, 0.0)):
+        """(x_v^d (2,), phi*) of a step at eta, without hysteresis or alignment (eta_ref)."""
+        out = self.step(VehicleInputs(np.asarray(eta, dtype=float), Q_STAR, np.zeros(6), ref))
+        return out.eta_ref[:2], out.eta_ref[2]
+
+
+def _ctl(**kw) -> _Run:
+    return _Run(VehicleController(zebra_zero(), zenom_mounting(), VehicleSpec(**kw), Q_STAR))
 
 
 def _tool_ref(eta, q=Q_STAR) -> Reference:
@@ -32,7 +53,7 @@ def _tool_ref(eta, q=Q_STAR) -> Reference:
 def test_reference_inverts_the_forward_kinematics_at_q_star(eta):
     """(4.48): for the tool pose the arm has at q* from a vehicle at eta, the reference is eta."""
     c = _ctl()
-    x_ref, phi = c.reference(_tool_ref(eta))
+    x_ref, phi = c.reference(_tool_ref(eta), eta)
     assert x_ref == pytest.approx(np.asarray(eta)[:2], abs=1e-12)
     assert phi == pytest.approx(eta[2], abs=1e-12)
 

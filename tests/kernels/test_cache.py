@@ -39,3 +39,21 @@ def test_cache_is_dropped_when_a_frozen_outside_file_changes(tmp_path):
     outside.write_text("COLUMNS = ('t', 'x')\n")  # a column the kernels index by position
     _drop_stale_cache(pkg, (outside,))
     assert _kernels(cache) == []
+
+
+def test_an_entry_points_cache_beside_an_outside_file_is_dropped_with_the_kernels(tmp_path):
+    pkg, other = tmp_path / "kernels", tmp_path / "control"
+    pkg.mkdir()
+    other.mkdir()
+    (pkg / "arm.py").write_text("x = 1\n")
+    entry = other / "ticks.py"
+    entry.write_text("y = 1\n")
+    for folder in (pkg, other):
+        (folder / "__pycache__").mkdir()
+    _drop_stale_cache(pkg, (entry,))
+    (other / "__pycache__" / "ticks.arm_tick-1.py311.nbi").write_text("compiled with x = 1")
+    _drop_stale_cache(pkg, (entry,))
+    assert _kernels(other / "__pycache__") == ["ticks.arm_tick-1.py311.nbi"]
+    (pkg / "arm.py").write_text("x = 2\n")  # a kernel the entry point compiled into itself
+    _drop_stale_cache(pkg, (entry,))
+    assert _kernels(other / "__pycache__") == []

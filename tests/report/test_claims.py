@@ -5,11 +5,16 @@ signals that meet every claim of that case; an override replaces one signal (a n
 array, or a function ``f(t, signals)``) to make one claim fail in a known way.
 """
 
+import dataclasses
+import functools
 import math
 
 import numpy as np
 import pytest
+from scipy.optimize import least_squares
 
+import uvms
+from uvms.arms import zebra_zero
 from uvms.report.claims import Measured, evaluate_claims, thesis_claims
 from uvms.scenarios.schema import (
     Q_STAR_DEG,
@@ -29,6 +34,10 @@ CENTRE = (0.9855, 0.008)  # the cylinder's axis of 7.2
 PUSH = (-8.0, -6.0, 0.0)  # N in w: facing it needs heading atan2(6, 8) = 36.87 deg
 FACING_DEG = math.degrees(math.atan2(6.0, 8.0))
 CASES = ("line-contact", "line-approach", "circle", "regulation", "tracking")
+K = 800.0  # N/m, the tip's stiffness (D.3), the scenarios' default
+PRESS = 10.0 / K  # m: the depth of the rigid tool point that gives 10 N
+# table 7.2's force gain sampled every 7 ms tick: e falls by 1 - K |Kp_f| T per tick
+RATE_7_2 = -math.log(1.0 - K * 0.005 * DT) / DT  # 1/s, 4.057 (K |Kp_f| = 4)
 
 
 def smooth(t, t0, t1):
@@ -76,15 +85,27 @@ def scenario(name):
 
 
 def _line(t, s, x_plane, contact_at):
+    """Plane x = x_plane, material at x > x_plane. line-contact (contact_at = 0): the rigid
+    point starts 1 mm short of PRESS and goes to it with time constant 0.1 s; line-approach: it
+    moves at 20 mm/s, touches at contact_at and presses in as 1 - exp(-RATE_7_2 (t - contact_at)).
+    """
     path = smooth(t, 0.0, 20.0)
     s["ee_ref_y"] = X_E0[1] - 0.5 * path
     s["ee_y"] = s["ee_ref_y"] + 0.001 * np.sin(np.pi * path)  # lags by up to 1 mm
-    s["ee_x"] = np.minimum(X_E0[0] + 0.02 * t, x_plane) if contact_at else np.full_like(t, x_plane)
-    grow = 1 - np.exp(-np.maximum(t - contact_at, 0) / 0.5)
-    s["force_z"] = np.where(t < contact_at, 0.0, -10.0 * grow)
+    if contact_at:
+        depth = np.where(
+            t < contact_at,
+            -0.02 * (contact_at - t),
+            PRESS * (1 - np.exp(-RATE_7_2 * np.maximum(t - contact_at, 0))),
+        )
+    else:
+        depth = PRESS - 0.001 * np.exp(-t / 0.1)
+    s["penetration"] = depth
+    s["ee_rigid_x"] = x_plane + depth
+    s["ee_x"] = np.minimum(s["ee_rigid_x"], x_plane)
+    s["force_z"] = -K * np.maximum(depth, 0.0)
     s["force_ref_z"] = np.full_like(t, -10.0)
     s["ef_z"] = s["force_ref_z"] - s["force_z"]
-    s["penetration"] = np.where(t < contact_at, -0.02 * (contact_at - t), 0.0125 * grow + 1e-4)
     s["ep_x"] = s["ee_ref_x"] - s["ee_x"]
     s["veh_ref_y"] = -0.5 * path
     s["veh_y"] = s["veh_ref_y"]
@@ -126,6 +147,31 @@ def _pushed(t, s, push, path):
     s["veh_ref_y"] = path
 
 
+def _rotation_error(R_target, R):
+    """Rotation vector (3,) taking R to R_target, from scipy."""
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_matrix(R_target @ R.T).as_rotvec()
+
+
+@functools.cache
+def pressed_posture_deg(depth_m=PRESS):
+    """(6,) deg: q* with the tool point moved depth_m along its axis, orientation kept; found
+    by scipy's least squares on the forward kinematics (independent of the claim's Newton)."""
+    arm = zebra_zero()
+    q_star = np.radians(Q_STAR_DEG)
+    T0 = arm.fk(q_star)
+    target = T0[:3, 3] + depth_m * T0[:3, 2]
+
+    def residual(q):
+        T = arm.fk(q)
+        return np.concatenate([T[:3, 3] - target, _rotation_error(T0[:3, :3], T[:3, :3])])
+
+    sol = least_squares(residual, q_star, xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    assert np.max(np.abs(residual(sol.x))) < 1e-12
+    return tuple(np.degrees(sol.x))
+
+
 def _base(name, sc, t):
     s = {n: np.zeros_like(t) for n in SIGNALS}
     s["t"] = t
@@ -143,6 +189,8 @@ def _base(name, sc, t):
             s[f"q{k}"] = s[f"q{k}"] + np.radians(d)
     elif name == "circle":
         _circle(t, s)
+        for k, q in enumerate(np.radians(pressed_posture_deg()), start=1):
+            s[f"q{k}"] = np.full_like(t, q)  # the vehicle at its reference, the tip pressed in
     elif name == "regulation":
         _pushed(t, s, sc.pushes[0], 0.0 * t)
     elif name == "tracking":
@@ -202,18 +250,18 @@ def test_every_claim_passes_on_runs_that_meet_it():
 # analytic values of the synthetic runs: (claim, value, absolute tolerance)
 KNOWN_VALUES = [
     ("C1", 10.0, 1e-6),  # 10 (1 - e^{-t/0.5}) averaged over 20..25 s
-    ("C2", 10.0, 1e-9),  # 0.6855 - 0.6755, in mm
-    ("C3", 0.0, 1e-9),  # the tool is on the plane, mm
+    ("C2", 10.0 - 1e3 * PRESS, 1e-6),  # 0.6855 - 0.6755 - 0.0125, in mm
+    ("C3", 1.0, 1e-9),  # mm: the initial 1 mm short of the press, at t = t_start = 0
     ("C4", 100.0 * (1 - 2 * (math.exp(-10) - math.exp(-12.5)) / 5), 0.05),  # mm
     ("C5", -500.0, 1e-6),  # mm
     ("C6", 1.0, DT),  # s
-    ("C8", -20.0, 1e-9),  # mm
+    ("C8", RATE_7_2, 1e-6),  # 1/s: the exponential the run's depth follows
     ("C9", 0.5, 1e-9),  # min(2, 1, 0.5) deg
     ("C10", 1.0, 1e-6),  # mm: the 10 mm along the normal is not tangential
     ("C11", 10.0, 1e-3),  # N
     ("C12", 0.2, 0.002),  # N, the amplitude of 0.2 sin(2 theta), averaged over 0.25 s
     ("C13", 0.0, 1e-6),  # ratio end / max
-    ("C14", 0.0, 1e-9),  # deg
+    ("C14", 0.0, 1e-6),  # deg: q is the pressed posture
     ("C15", 1.0, 1e-6),  # mm
     ("C16", 150.0, 1e-3),  # 150 mm / 1 mm
     ("C17", 0.0, 1e-3),  # deg from facing the push
@@ -242,22 +290,34 @@ def _one_row_off_plane(t, s):
     return p
 
 
+def _slower_press(t, s):
+    """line-approach's press at half the rate of table 7.2."""
+    return np.where(t < 1.0, s["penetration"], PRESS * (1 - np.exp(-RATE_7_2 / 2 * (t - 1.0))))
+
+
+def _stuck_press(t, s):
+    """line-approach's tip touching and staying 1 mm deep: the force error never decays."""
+    return np.where(t < 1.0, s["penetration"], 0.001)
+
+
 def _noise(t, s):
     return np.random.default_rng(1).normal(0.0, 0.03, t.size)  # noise alone, no real f_x
 
 
 FAILING = [
     ("C1", "line-contact", {"force_z": -8.0}, 8.0),
-    ("C2", "line-contact", {"ee_x": 0.6735}, 12.0),
-    ("C3", "line-contact", {"ee_x": 0.6775}, 2.0),
-    ("C3", "line-contact", {"penetration": _one_row_off_plane}, 0.0),
+    ("C2", "line-contact", {"ee_rigid_x": lambda t, s: s["ee_rigid_x"] + 0.001}, -3.5),
+    ("C2", "line-contact", {"ee_rigid_x": X_E0[0]}, 0.0),  # the tip never pressed in
+    ("C3", "line-contact", {"penetration": lambda t, s: s["penetration"] - 0.002 * (t > 10)}, 2.0),
+    ("C3", "line-contact", {"penetration": _one_row_off_plane}, None),
     ("C4", "line-contact", {"veh_x": -0.01}, 10.0),
     ("C5", "line-contact", {"ee_y": lambda t, s: X_E0[1] - 0.45 * smooth(t, 0, 20)}, -450.0),
     ("C5", "line-contact", {"ee_y": lambda t, s: s["ee_y"] + 0.006 * (t > 10)}, -494.0),
     ("C6", "line-approach", {"penetration": lambda t, s: t - 2.9995}, 3.003),
     ("C6", "line-approach", {"penetration": -1.0}, math.inf),
     ("C7", "line-approach", {"force_z": -9.0}, 9.0),
-    ("C8", "line-approach", {"ee_x": X_E0[0] + 0.018}, -18.0),
+    ("C8", "line-approach", {"penetration": _slower_press}, RATE_7_2 / 2),
+    ("C8", "line-approach", {"penetration": _stuck_press}, 0.0),
     ("C9", "line-approach", {"q5": math.radians(Q_STAR_DEG[4])}, 0.0),
     ("C10", "circle", {"ee_ref_x": lambda t, s: s["ee_ref_x"] + 0.008 * (t > 5)}, None),
     ("C11", "circle", {"force_z": lambda t, s: -10.0 * (1 - np.exp(-t / 2.0))}, None),
@@ -265,7 +325,13 @@ FAILING = [
     ("C12", "circle", {"force_x": 0.0}, 0.0),
     ("C12", "circle", {"force_x": _noise}, None),
     ("C13", "circle", {"veh_x": lambda t, s: s["veh_ref_x"] + 0.2 * t / 50}, None),
-    ("C14", "circle", {"q2": math.radians(Q_STAR_DEG[1] + 10.0)}, 10.0),
+    (
+        "C14",
+        "circle",
+        {"q2": math.radians(Q_STAR_DEG[1] + 10.0)},
+        10.0 + Q_STAR_DEG[1] - pressed_posture_deg()[1],
+    ),
+    ("C14", "circle", {"q3": math.radians(pressed_posture_deg()[2] - 6.0)}, 6.0),
     ("C15", "regulation", {"ee_rigid_x": lambda t, s: s["ee_rigid_x"] - 0.002 * (t > 10)}, None),
     ("C16", "regulation", {"veh_x": 0.0, "veh_y": 0.0}, 0.0),
     ("C17", "regulation", {"veh_yaw": 0.0}, -FACING_DEG),
@@ -339,3 +405,120 @@ def test_a_run_without_rows_fails_its_claims():
     status = {c.id: m.status for c, m in evaluate_claims(all_results(circle=empty))}
     assert [status[f"C{k}"] for k in range(10, 15)] == ["FAIL"] * 5
     assert status["C1"] == "PASS"
+
+
+# --- margins ----------------------------------------------------------------------------------
+
+
+def test_margin_is_the_distance_inside_the_tolerance():
+    m = measured(all_results(), "C1")  # 10 N exactly against 10 +- 0.5 N
+    assert m.margin == pytest.approx(1.0, abs=1e-6)
+    assert m.margin_text == "0.5 N"
+    assert m.value_text.endswith("; margin 0.5 N")
+    bad = measured(all_results(**{"line-contact": synthetic("line-contact", force_z=-8.0)}), "C1")
+    assert bad.margin == pytest.approx((0.5 - 2.0) / 0.5)  # 1.5 N outside
+    assert bad.margin_text == "-1.5 N"
+
+
+def test_margin_of_a_two_condition_rule_is_the_tighter_one():
+    # C11: mean 10 N (margin 0.5 N of 0.5) and 9 N reached at 0.3 ln 10 s (margin ~1.3 s of 2)
+    m = measured(all_results(), "C11")
+    reach = 0.3 * math.log(10)
+    assert m.margin == pytest.approx((2.0 - reach) / 2.0, abs=DT / 2.0)
+
+
+def test_every_passing_claim_has_a_positive_margin_and_every_failing_one_not():
+    for _, m in evaluate_claims(all_results()):
+        assert m.margin > 0.0 and m.margin_text
+    for cid, case, overrides, _ in FAILING:
+        m = measured(all_results(**{case: synthetic(case, **overrides)}), cid)
+        assert not m.margin > 0.0, cid
+
+
+# --- the replaced claims on real runs: they fail when the controller is wrong ------------------
+
+
+@functools.cache
+def run(case, tip_stiffness=None, force_kp=None, vehicle_ki=None):
+    """A simulated built-in case, with the tip's stiffness, the force loop's Kp (force_kp;
+    Ki sits inside the bracket of (6.6), so the whole law scales) or the vehicle's Ki replaced."""
+    sc = uvms.load_scenario(case)
+    if tip_stiffness is not None:
+        sc = dataclasses.replace(sc, tip_stiffness=tip_stiffness)
+    if force_kp is not None:
+        force = dataclasses.replace(sc.arm.force, kp=(0.0, 0.0, force_kp))
+        sc = dataclasses.replace(sc, arm=dataclasses.replace(sc.arm, force=force))
+    if vehicle_ki is not None:
+        gains = dataclasses.replace(sc.vehicle.gains, ki=(vehicle_ki,) * 3)
+        sc = dataclasses.replace(sc, vehicle=dataclasses.replace(sc.vehicle, gains=gains))
+    return uvms.simulate(sc)
+
+
+def on_run(cid, case, **changes):
+    claim = next(c for c in thesis_claims() if c.id == cid)
+    return evaluate_claims({case: run(case, **changes)}, [claim])[0][1]
+
+
+def q_end_deg(r):
+    return np.degrees([r[f"q{k}"][-1] for k in range(1, 7)])
+
+
+@pytest.mark.parametrize("tip_stiffness", [None, 720.0])
+def test_replaced_claims_pass_on_the_thesis_cases(tip_stiffness):
+    # the thesis's tip (800 N/m) and one 10 % softer: every new rule predicts from K
+    for cid, case in (("C2", "line-contact"), ("C3", "line-contact"), ("C8", "line-approach")):
+        m = on_run(cid, case, tip_stiffness=tip_stiffness)
+        assert m.status == "PASS" and m.margin > 0.5, (cid, m.value_text)
+    assert on_run("C14", "circle", tip_stiffness=tip_stiffness).margin > 0.5
+
+
+def test_rigid_point_depth_is_the_force_over_k():
+    k = 720.0
+    m = on_run("C2", "line-contact", tip_stiffness=k)
+    assert m.value == pytest.approx(10.0 - 1e3 * 10.0 / k, abs=0.1)  # 10 - 13.89 mm
+
+
+def test_without_force_control_the_tip_stays_where_it_started():
+    # zero force gains: the rigid point stays 10 mm deep (8 N), 2.5 mm short of the press
+    for cid in ("C2", "C3"):
+        m = on_run(cid, "line-contact", force_kp=0.0)
+        assert m.status == "FAIL", cid
+    r = run("line-contact", force_kp=0.0)
+    assert on_run("C2", "line-contact", force_kp=0.0).value == pytest.approx(0.0, abs=0.1)
+    # the deformed tip's x error, the old C2, is 10 mm all the same: it could not fail
+    deformed = 1e3 * np.mean((r["ee_ref_x"] - r["ee_x"])[r.t > r.t[-1] - 5.0])
+    assert deformed == pytest.approx(10.0, abs=0.05)
+    assert on_run("C8", "line-approach", force_kp=0.0).status == "FAIL"
+
+
+def test_a_force_gain_k_times_too_small_fails_the_press():
+    # the force error decaying at |Kp_f| as (5.10c) is printed, not at K |Kp_f|
+    m = on_run("C3", "line-contact", force_kp=-0.05 / K)
+    assert m.status == "FAIL" and m.value > 2.0  # mm: still about 2.4 mm short during the motion
+
+
+@pytest.mark.parametrize("factor", [0.5, 2.0])
+def test_force_decay_fails_with_a_force_gain_of_the_wrong_magnitude(factor):
+    m = on_run("C8", "line-approach", force_kp=-0.005 * factor)
+    assert m.status == "FAIL"
+    assert (m.value > RATE_7_2) == (factor > 1.0)  # it measures the gain used
+    assert on_run("C7", "line-approach", force_kp=-0.005 * factor).status == "PASS"  # C7 can't
+
+
+def test_c14_softer_tip_fails_only_the_old_rule():
+    # the old rule, max |q - q*| over q1..q3 < 5 deg, fails at 720 N/m: the press's own
+    # deflection grows as 1/K (4.10 -> 4.57 deg on q3) while the vehicle's share stays 0.83 deg
+    r = run("circle", tip_stiffness=720.0)
+    old = np.abs(q_end_deg(r) - Q_STAR_DEG)[:3].max()
+    assert old > 5.0
+    m = on_run("C14", "circle", tip_stiffness=720.0)
+    assert m.status == "PASS"
+    assert m.value == pytest.approx(on_run("C14", "circle").value, abs=0.05)
+
+
+def test_c14_fails_when_the_vehicle_does_not_come_back():
+    # a quarter of table 7.3's vehicle Ki: the vehicle ends 54 mm off its reference; its error
+    # happens to cancel the press's deflection, so the old rule (|q - q*| < 5 deg) passes it
+    r = run("circle", vehicle_ki=0.05)
+    assert np.abs(q_end_deg(r) - Q_STAR_DEG)[:3].max() < 5.0
+    assert on_run("C14", "circle", vehicle_ki=0.05).status == "FAIL"

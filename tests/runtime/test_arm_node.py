@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import Peer, make_setup
 
+from conftest import Peer, make_setup
 from uvms.frames import R_wv, pose_in_world
 from uvms.runtime.arm_node import ArmNode, hold_spec
 from uvms.runtime.clock import FakeClock
@@ -28,8 +28,8 @@ def _node(setup, cfg):
 
 def _state(setup):
     st = setup.plant().initial_state(setup.q0, setup.eta0)
-    return (JointState(st.q, st.q_dot), Odometry(st.nomad.eta, st.nomad.eta_dot),
-            np.asarray(st.reading.wrench))  # fmt: skip
+    return (JointState(st.q, st.q_dot), Odometry(st.eta, st.eta_dot),
+            np.asarray(st.reading_wrench))  # fmt: skip
 
 
 def _tool_velocity_along_force_axis(setup, q, eta, u):
@@ -125,8 +125,9 @@ def test_a_force_over_the_limit_is_a_protective_stop_fault(cfg):
     w = np.zeros(6)
     w[2] = -80.0  # 80 N > 50 N: below the sensor's saturation, so not a FORCE_* fault
     u = _command(node, plant, js, odom, w, setup.n_arm)
-    assert "ARM_PROTECTIVE_STOP" in node.faults.active
-    assert "protective stop" in node.faults.active["ARM_PROTECTIVE_STOP"]
+    assert "ARM_FORCE_LIMIT" in node.faults.active  # the law's typed fault, by its name
+    assert "protective stop" in node.faults.active["ARM_FORCE_LIMIT"]
+    assert "80.0 N > arm.force_limit_n = 50 N" in node.faults.active["ARM_FORCE_LIMIT"]
     assert u is not None and np.all(u == 0.0)
     # latched: a good sample afterwards still commands nothing
     u = _command(node, plant, js, odom, np.zeros(6), 2 * setup.n_arm)

@@ -4,7 +4,6 @@ skipped periods counted), heartbeats on absolute deadlines, the end on the plant
 from __future__ import annotations
 
 from conftest import Peer
-
 from uvms.runtime.clock import FakeClock
 from uvms.runtime.messages import Heartbeat, JointState, MsgType, Odometry, WrenchStamped
 from uvms.runtime.transport import MemoryBus
@@ -22,9 +21,9 @@ def _vehicle(setup, cfg):
 
 
 def _publish(plant, st, k):
-    w = st.reading.wrench
+    w = st.reading_wrench
     plant.send("wrench", WrenchStamped(w[:3], w[3:]), k)
-    plant.send("odom", Odometry(st.nomad.eta, st.nomad.eta_dot), k)
+    plant.send("odom", Odometry(st.eta, st.eta_dot), k)
     plant.send("joint_state", JointState(st.q, st.q_dot), k)
 
 

@@ -22,6 +22,8 @@ from uvms.runtime.supervisor import run_up
 from uvms.scenarios import load_scenario_with_overrides
 from uvms.sim import SIGNALS
 
+pytestmark = pytest.mark.live  # every test here starts the nodes as processes
+
 
 def _wait_rows(out: Path, n_rows: int, timeout_s: float = 60.0) -> bool:
     """Wait until the plant has written n_rows rows (the run is going)."""

@@ -7,8 +7,8 @@ settling included)."""
 from __future__ import annotations
 
 import numpy as np
-from conftest import ENDPOINTS
 
+from conftest import ENDPOINTS
 from uvms.runtime.arm_node import ArmNode
 from uvms.runtime.clock import FakeClock
 from uvms.runtime.config import RuntimeConfig

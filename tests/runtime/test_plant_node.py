@@ -5,19 +5,20 @@ deadlines and re-phases without a burst."""
 from __future__ import annotations
 
 import numpy as np
-from conftest import started_plant
 
+from conftest import started_plant
 from uvms.runtime.messages import (
     BodyVelocityCommand,
     FaultReset,
     Heartbeat,
     JointVelocityCommand,
 )
-from uvms.runtime.plant_node import step_commanded
-from uvms.vehicles import rk4_step, rov3
+from uvms.vehicles import Rov3Params, rk4_step, rov3
 
 
 def test_step_commanded_is_plant_step_with_the_nu_it_would_integrate(setup_1s):
+    """The runtime's plant step (the Nomad following a commanded nu) is the simulator's plant
+    step when the command is the nu the ROV model would have reached."""
     plant = setup_1s.plant()
     st = plant.initial_state(setup_1s.q0, setup_1s.eta0)
     rng = np.random.default_rng(3)
@@ -25,13 +26,15 @@ def test_step_commanded_is_plant_step_with_the_nu_it_would_integrate(setup_1s):
         st = plant.step(st, rng.normal(0, 0.05, 6), rng.normal(0, 20, 3), (j + 1) * 0.001)
     u, tau = rng.normal(0, 0.05, 6), rng.normal(0, 20, 3)
     tau_total = tau + st.tau_E
-    nu = rk4_step(lambda x: rov3.nu_dot(plant.rov, x, tau_total), st.nu, plant.dt)
+    r = setup_1s.scenario.rov
+    rov = Rov3Params(r.m, r.d_lin, r.d_quad)
+    nu = rk4_step(lambda x: rov3.nu_dot(rov, x, tau_total), st.nu, plant.dt)
     a = plant.step(st, u, tau, 0.031)
-    b = step_commanded(plant, st, u, nu, 0.031)
-    for name in ("q", "q_dot", "nu", "x_rigid_w", "tau_E6", "push_w"):
+    b = plant.step_commanded(st, u, nu, 0.031)
+    for name in ("q", "q_dot", "nu", "x_rigid_w", "tau_E6", "push_w", "eta", "eta_dot"):
         assert np.allclose(getattr(a, name), getattr(b, name), atol=1e-13, rtol=0), name
-    assert np.allclose(a.nomad.eta, b.nomad.eta, atol=1e-13)
-    assert np.allclose(a.reading.wrench, b.reading.wrench, atol=1e-12)
+    assert np.allclose(a.reading_wrench, b.reading_wrench, atol=1e-12)
+    assert not np.allclose(a.q, st.q)  # it moved (and st itself was not changed)
 
 
 def run_ticks(node, n):
@@ -91,14 +94,14 @@ def test_vehicle_commands_missing_stop_the_nomad(setup_1s, cfg):
         veh.send("vehicle_cmd", BodyVelocityCommand(nu), k)
         arm.send("heartbeat", Heartbeat(1), k)
     run_ticks(node, 5)
-    moving = float(np.hypot(*node.st.nomad.eta_dot[:2]))
+    moving = float(np.hypot(*node.st.eta_dot[:2]))
     assert moving > 0.01
     assert "VEH_CMD_TIMEOUT" not in node.faults.active
     run_ticks(node, 4 * n)
     assert "VEH_CMD_TIMEOUT" in node.faults.active
     assert not node.st.nu.any()  # the Nomad is commanded to stop ...
     run_ticks(node, 100 * n)  # ... and its own loop (tau 0.08 s) brings it to rest
-    assert float(np.hypot(*node.st.nomad.eta_dot[:2])) < 1e-3 * moving
+    assert float(np.hypot(*node.st.eta_dot[:2])) < 1e-3 * moving
 
 
 def test_bad_packets_are_counted_and_never_applied(setup_1s, cfg):

@@ -14,6 +14,8 @@ from uvms.runtime.supervisor import run_up
 from uvms.scenarios import load_scenario
 from uvms.sim import SIGNALS, simulate
 
+pytestmark = pytest.mark.live  # `uvms up`: three node processes per test
+
 
 @pytest.fixture(scope="module")
 def in_process():
@@ -57,6 +59,13 @@ def test_up_line_contact_reproduces_the_in_process_run(tmp_path, in_process, tra
         for key in ("period_mean_s", "jitter_p50_s", "jitter_p99_s"):
             assert isinstance(d[key], float) and d[key] >= 0, (node, key)
         assert isinstance(d["overruns"], int)
+        # the compute of each tick (the law or plant step alone), one sample per tick
+        assert 0 < d["compute_p50_s"] <= d["compute_p99_s"] <= d["compute_max_s"], node
+        assert d["compute_samples"] > 0
+    assert timing["plant"]["compute_samples"] == timing["plant"]["ticks"]
+    assert 0 < timing["vehicle"]["controller"]["compute_p99_s"]
+    text = (tmp_path / "timing.json").read_text()
+    json.loads(text, parse_constant=lambda c: pytest.fail(f"not strict JSON: {c}"))
     for line in (tmp_path / "faults.jsonl").read_text().splitlines():
         e = json.loads(line)
         assert {"wall_ns", "t_s", "node", "code", "active", "text"} <= set(e)

@@ -155,6 +155,7 @@ def test_out_that_is_a_file_exits_2(tmp_path, capsys, no_simulation):
     assert target.read_text() == "mine\n"
 
 
+@pytest.mark.live
 def test_a_subprocess_shows_one_line_and_no_traceback(tmp_path):
     empty = tmp_path / "empty.toml"
     empty.write_text("")

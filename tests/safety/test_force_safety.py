@@ -7,6 +7,7 @@ import pytest
 from uvms.arms import zebra_zero
 from uvms.contact import ForceSensorParams, sensor_init, sensor_step
 from uvms.control import ArmController, ArmInputs
+from uvms.faults import Fault
 from uvms.frames import pose_in_world, zenom_mounting
 from uvms.scenarios import load_scenario_with_overrides
 from uvms.scenarios.schema import ArmSpec, Gains
@@ -47,10 +48,21 @@ def _controllers():
         force=Gains((0.0, 0.0, -0.05), (0.0, 0.0, 0.1)),
         orientation="open_loop",
     )
-    pair = [ArmController(ARM, zenom_mounting(), spec, 800.0) for _ in range(2)]
-    for c in pair:
-        c.reset()
-    return pair
+    return [_Run(ArmController(ARM, zenom_mounting(), spec, 800.0)) for _ in range(2)]
+
+
+class _Run:
+    """An arm controller and its state carried between steps (the tests' convenience)."""
+
+    def __init__(self, ctl: ArmController) -> None:
+        self.ctl, self.state = ctl, ctl.init_state()
+
+    def step(self, inp: ArmInputs):
+        self.state, out = self.ctl.step(self.state, inp)
+        return out
+
+    def reset(self) -> None:
+        self.state = self.ctl.init_state()
 
 
 def _inputs(wrench):
@@ -77,9 +89,11 @@ def test_non_finite_frames_are_replaced_by_the_last_good_one_then_a_fault():
     for bad in BAD_FRAMES[:3]:
         out, expected = ctl.step(_inputs(bad)), twin.step(_inputs(GOOD))
         assert out.wrench_held and not out.fault
-        assert np.array_equal(out.u, expected.u) and np.array_equal(out.e_f_r, expected.e_f_r)
+        assert np.array_equal(out.u, expected.u)
+        assert np.array_equal(out.e_f_r, expected.e_f_r, equal_nan=True)
+        assert np.array_equal(out.e_x_r, expected.e_x_r)
     out = ctl.step(_inputs(BAD_FRAMES[3]))
-    assert out.fault.startswith("sensor fault: 4 non-finite force/torque frames in a row")
+    assert out.fault is Fault.SENSOR and out.fault_value == 4.0  # 4 non-finite in a row
     assert np.all(out.u == 0.0)
     assert ctl.step(_inputs(GOOD)).fault == out.fault  # latched until reset
     ctl.reset()
@@ -95,21 +109,23 @@ def test_a_good_frame_between_bad_ones_resets_the_count():
 
 
 def test_non_finite_frames_in_a_simulated_run_stop_it_at_once(monkeypatch):
-    """The simulated plant's sensor made to report NaN from t = 0.5 s. The plant's own ROV
-    emulation feeds on the measured wrench (4.51), so the simulator cannot hold frames as the
-    controller does: the run stops at that plant step, naming the measured wrench, and no
-    NaN reaches the log or the joints."""
-    import uvms.sim.plant as plant
+    """The simulated plant's sensor made to report NaN from t = 0.5 s (the sensor kernel
+    replaced, in the Python engine, by one that does). The plant's own ROV emulation feeds on
+    the measured wrench (4.51), so the simulator cannot hold frames as the controller does:
+    the run stops at that plant step, naming the measured wrench, and no NaN reaches the log
+    or the joints."""
+    import uvms.kernels.plant as plant_kernels
+    from uvms.kernels.sensor import sensor_step
 
-    real = plant.sensor_step
+    real = sensor_step.py_func
 
-    def failing(params, state, wrench, t):
-        reading, state = real(params, state, wrench, t)
+    def failing(ss, sp, limit, a, w, t, noise):
+        real(ss, sp, limit, a, w, t, noise)
         if t >= 0.5:
-            reading = reading._replace(wrench=np.full(6, np.nan))
-        return reading, state
+            for j in range(6):
+                ss.out[j] = np.nan
 
-    monkeypatch.setattr(plant, "sensor_step", failing)
+    monkeypatch.setattr(plant_kernels, "sensor_step", failing)
     r = simulate(load_scenario_with_overrides("line-contact", ["duration_s=1"]), engine="python")
     assert r.stop_reason == "unstable at t = 0.500 s: measured wrench is not finite (nan)"
     assert r.t[-1] < 0.5 and np.all(np.isfinite(r.data[:, :24]))

@@ -10,9 +10,10 @@ from hypothesis import strategies as st
 
 from uvms.arms import zebra_zero
 from uvms.control import ArmController, ArmInputs
-from uvms.control.arm import condition_scale, limit_joint_rates
 from uvms.control.kinematic import dls_solve
+from uvms.faults import Fault
 from uvms.frames import pose_in_world, zenom_mounting
+from uvms.kernels.arm import MIN_SCALE, condition_scale, limit_rates
 from uvms.scenarios.schema import ArmSpec
 from uvms.tasks import Reference
 
@@ -26,19 +27,24 @@ SETTINGS = settings(derandomize=True, max_examples=100, deadline=None)
 
 
 def _random_commands(n, seed):
-    """n joint states within D.1 (a tenth at a limit exactly) and wild commands."""
+    """n joint states within D.1 (a tenth at a limit exactly) and wild finite commands (the
+    law faults on a non-finite one before it is limited)."""
     rng = np.random.default_rng(seed)
     q = rng.uniform(Q_MIN, Q_MAX, (n, 6))
     at = rng.random((n, 6)) < 0.1
     q = np.where(at, np.where(rng.random((n, 6)) < 0.5, Q_MIN, Q_MAX), q)
     scale = 10.0 ** rng.uniform(-6, 8, (n, 1))  # 1e-6 to 1e8 rad/s
     u = rng.standard_normal((n, 6)) * scale
-    kinds = rng.random((n, 6))
-    u = np.where(kinds < 0.03, np.inf, u)
-    u = np.where((kinds >= 0.03) & (kinds < 0.06), -np.inf, u)
-    u = np.where((kinds >= 0.06) & (kinds < 0.07), np.nan, u)
-    u = np.where((kinds >= 0.07) & (kinds < 0.09), 0.0, u)
+    u = np.where(rng.random((n, 6)) < 0.02, 0.0, u)
     return q, u
+
+
+def limit_joint_rates(q, u, qd_max, q_min, q_max, T, scale=1.0):
+    """The kernel :func:`uvms.kernels.arm.limit_rates` row by row: (u_out, limited)."""
+    out, limited = np.zeros_like(u), np.zeros(len(u), dtype=bool)
+    for i in range(len(u)):
+        limited[i] = limit_rates(out[i], q[i], u[i], scale, qd_max, q_min, q_max, T)
+    return out, limited
 
 
 def test_a_hundred_thousand_random_commands_never_leave_the_limits():
@@ -51,14 +57,11 @@ def test_a_hundred_thousand_random_commands_never_leave_the_limits():
     # within the limits and not cut, a command passes unchanged
     free = ~limited
     assert np.array_equal(u_out[free], u[free]) and free.sum() > 1000
-    # a NaN anywhere stops the whole command; an infinite one saturates
-    nan_rows = np.any(np.isnan(u), axis=1)
-    assert np.all(u_out[nan_rows] == 0.0) and np.all(limited[nan_rows])
+    assert limited.sum() > 1000  # (and many were cut)
 
 
 def test_speed_scaling_keeps_the_direction():
     q, u = _random_commands(100_000, seed=7)
-    u = np.where(np.isfinite(u), u, 1.0)
     q = np.full_like(q, 0.5) * (Q_MIN + Q_MAX)  # mid-range, and a short T below:
     u_out, _ = limit_joint_rates(q, u, QD_MAX, Q_MIN, Q_MAX, 1e-6)  # only the speed limit acts
     norm = np.linalg.norm(u, axis=1)
@@ -68,21 +71,31 @@ def test_speed_scaling_keeps_the_direction():
     assert np.allclose(np.max(np.abs(u_out) / QD_MAX, axis=1)[norm > QD_MAX[0] * 2], 1.0)
 
 
-def test_infinite_commands_saturate():
-    q = np.tile(0.5 * (Q_MIN + Q_MAX), (3, 1))
-    u = np.array([[np.inf, 0, 0, 0, 0, 0], [-np.inf, 5.0, 0, 0, 0, 0], [np.inf] * 6])
-    u_out, limited = limit_joint_rates(q, u, QD_MAX, Q_MIN, Q_MAX, T)
-    assert np.all(limited)
-    assert np.array_equal(u_out[0], [QD_MAX[0], 0, 0, 0, 0, 0])
-    assert np.array_equal(u_out[1], [-QD_MAX[0], 0, 0, 0, 0, 0])  # the finite 5 is as nothing
-    assert np.array_equal(u_out[2], QD_MAX)
+def test_a_slowed_command_keeps_the_slowed_limits():
+    """With the speed factor s of a near-singular Jacobian, u s is limited to qd_max s."""
+    q, u = _random_commands(2000, seed=8)
+    q = np.full_like(q, 0.5) * (Q_MIN + Q_MAX)
+    u_out, _ = limit_joint_rates(q, u, QD_MAX, Q_MIN, Q_MAX, 1e-6, scale=0.25)
+    assert np.all(np.abs(u_out) <= 0.25 * QD_MAX)
+    small = np.all(np.abs(u) * 0.25 < 0.25 * QD_MAX, axis=1)
+    assert np.allclose(u_out[small], 0.25 * u[small], rtol=1e-15, atol=0)
+
+
+class _Run:
+    """An arm controller and its state carried between steps (the tests' convenience)."""
+
+    def __init__(self, ctl: ArmController) -> None:
+        self.ctl, self.state = ctl, ctl.init_state()
+        self.qd_max = np.radians(np.resize(np.array(ctl.spec.qd_max_deg_s), 6))
+
+    def step(self, inp: ArmInputs):
+        self.state, out = self.ctl.step(self.state, inp)
+        return out
 
 
 def _controller(**kw):
     spec = ArmSpec(frame="world", selection=(0.0, 0.0, 0.0), orientation="open_loop", **kw)
-    ctl = ArmController(ARM, zenom_mounting(), spec, tip_stiffness=800.0)
-    ctl.reset()
-    return ctl
+    return _Run(ArmController(ARM, zenom_mounting(), spec, tip_stiffness=800.0))
 
 
 finite = st.floats(-1e6, 1e6, allow_nan=False)
@@ -117,10 +130,10 @@ def test_an_infinite_reference_velocity_stops_the_arm():
     T0 = pose_in_world(ARM.fk(Q_STAR), np.zeros(3), zenom_mounting())
     ref = Reference(T0[:3, 3], np.array([np.inf, 0, 0]), T0[:3, :3], np.zeros(3))
     out = ctl.step(ArmInputs(Q_STAR, np.zeros(3), np.zeros(3), np.zeros(6), ref))
-    assert np.all(out.u == 0.0) and out.fault.startswith("unstable: ")
+    assert np.all(out.u == 0.0) and out.fault is Fault.TASK_VELOCITY
     good = ref._replace(x_dot_w=np.zeros(3))
     out = ctl.step(ArmInputs(Q_STAR, np.zeros(3), np.zeros(3), np.zeros(6), good))
-    assert np.all(out.u == 0.0) and out.fault.startswith("unstable: ")  # latched
+    assert np.all(out.u == 0.0) and out.fault is Fault.TASK_VELOCITY  # latched
 
 
 @SETTINGS
@@ -148,12 +161,13 @@ def test_dls_is_bounded_by_the_damping_near_a_singularity(s_min, b, seed):
 
 
 def test_condition_scale_is_one_then_linear_then_zero():
-    assert condition_scale(1.0, 100.0, 1000.0) == 1.0
-    assert condition_scale(100.0, 100.0, 1000.0) == 1.0
-    assert condition_scale(550.0, 100.0, 1000.0) == pytest.approx(0.55)
-    assert condition_scale(999.999, 100.0, 1000.0) == pytest.approx(0.1, abs=1e-5)
+    assert MIN_SCALE == 0.1
+    assert condition_scale(1.0, 100.0, 1000.0, MIN_SCALE) == 1.0
+    assert condition_scale(100.0, 100.0, 1000.0, MIN_SCALE) == 1.0
+    assert condition_scale(550.0, 100.0, 1000.0, MIN_SCALE) == pytest.approx(0.55)
+    assert condition_scale(999.999, 100.0, 1000.0, MIN_SCALE) == pytest.approx(0.1, abs=1e-5)
     for cond in (1000.0, 1e17, math.inf, math.nan):
-        assert condition_scale(cond, 100.0, 1000.0) == 0.0
+        assert condition_scale(cond, 100.0, 1000.0, MIN_SCALE) == 0.0
 
 
 def _stretch(ctl, n=2000):
@@ -176,7 +190,7 @@ def test_near_the_elbow_singularity_the_arm_slows_then_stops():
     cond = np.array([o.cond for o in outs])
     scale = np.array([o.speed_scale for o in outs])
     speed = np.array([np.max(np.abs(o.u) / QD_MAX) for o in outs])
-    assert outs[-1].fault.startswith("singularity: condition number")
+    assert outs[-1].fault is Fault.COND_STOP and outs[-1].fault_value == outs[-1].cond
     assert cond[-1] >= 1000.0 and np.all(cond[:-1] < 1000.0)
     assert np.all(scale[cond <= 100.0] == 1.0)
     slow = (cond > 100.0) & (cond < 1000.0)

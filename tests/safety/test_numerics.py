@@ -10,7 +10,6 @@ import pytest
 from uvms.cli import main
 from uvms.scenarios import load_scenario_with_overrides
 from uvms.sim import simulate
-from uvms.sim.plant import Plant
 from uvms.sim.result import CONTRACT_COLUMNS
 
 DIVERGING = ["duration_s=3", "rov.m=[1,1,1]", "vehicle.gains.kp=[1e5,1e5,1e5]"]
@@ -44,18 +43,19 @@ def test_absurd_magnitude_stops_the_run_naming_the_quantity(engine):
 )
 def test_nan_is_caught_at_the_plant_step_it_appears(monkeypatch, field, what):
     """NaN put into the state after plant tick 1234 (t = 1.234 s, between arm ticks): the run
-    stops at that very tick, not at the next arm tick, and says which quantity."""
-    step = Plant.step
+    stops at that very tick, not at the next arm tick, and says which quantity. (The plant
+    step of the Python engine replaced by one that poisons the state there.)"""
+    import uvms.kernels.loop as loop
+    from uvms.kernels.plant import plant_step
 
-    def poisoned(self, st, u, tau, t_next):
-        new = step(self, st, u, tau, t_next)
-        if round(t_next / self.dt) == 1234:
-            bad = getattr(new, field).copy()
-            bad[0] = np.nan
-            setattr(new, field, bad)
-        return new
+    step = plant_step.py_func
 
-    monkeypatch.setattr(Plant, "step", poisoned)
+    def poisoned(ps, kin, p, pushes, noise, u, tau, t_next):
+        step(ps, kin, p, pushes, noise, u, tau, t_next)
+        if round(t_next / p.d.dt) == 1234:
+            getattr(ps, field)[0] = np.nan
+
+    monkeypatch.setattr(loop, "plant_step", poisoned)
     s = load_scenario_with_overrides("regulation", ["duration_s=1.4"])
     r = simulate(s, engine="python")  # the Python plant is the one poisoned
     assert not r.complete

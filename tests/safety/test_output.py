@@ -11,6 +11,8 @@ import sys
 import time
 import types
 
+import pytest
+
 from uvms.cli import main
 
 SHORT = ["--set", "duration_s=0.2", "--no-figures"]
@@ -114,6 +116,7 @@ def test_a_failure_while_writing_signals_leaves_no_half_file(tmp_path, monkeypat
     assert not (out / "manifest.json").exists()
 
 
+@pytest.mark.live
 def test_a_killed_run_leaves_nothing_that_looks_complete(tmp_path):
     """SIGKILL in the middle of a run (no handler can run): the marker written first is
     there, the manifest is not, and no file has a half-written final name."""

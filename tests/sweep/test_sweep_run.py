@@ -18,7 +18,7 @@ from uvms.sweep import SweepDefinition, SweepMismatch, parse_param, run_sweep
 from uvms.sweep.figure import cell_means
 from uvms.sweep.metrics import METRICS, compute_metrics
 from uvms.sweep.progress import SweepProgress
-from uvms.sweep.runner import make_payload
+from uvms.sweep.runner import make_task
 
 SHORT = ["duration_s=0.3"]
 
@@ -106,6 +106,7 @@ def test_a_different_definition_is_refused_unless_forced(finished, base_toml, tm
     assert "q0_deg.1" not in rows[0]
 
 
+@pytest.mark.live
 def test_the_cli_runs_a_small_sweep_on_worker_processes(tmp_path, capsys):
     out = tmp_path / "cli"
     grid = ["--param", "tip_stiffness=500:1500:2", "--param", "arm.force.kp.2=-0.05:-0.1:2"]
@@ -116,7 +117,7 @@ def test_the_cli_runs_a_small_sweep_on_worker_processes(tmp_path, capsys):
     rows = _rows(out / "results.csv")
     assert [r["status"] for r in rows] == ["ok"] * 4
     workers = {r["worker"] for r in rows}
-    # spawned processes, reused: 4 runs on at most 2 workers, none in this process
+    # worker processes, reused: 4 runs on at most 2 workers, none in this process
     assert 1 <= len(workers) <= 2
     assert all(not w.endswith(f":{os.getpid()}") for w in workers)
     # the worker ran the scenario of its row: the same numbers as a run made here
@@ -158,27 +159,42 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, extra, needle):
     assert not (out / "results.csv").exists()
 
 
-def test_engine_is_passed_only_where_simulate_takes_one(tmp_path, capsys, monkeypatch):
-    import uvms.sweep.worker as worker
+def test_the_engine_reaches_simulate_and_an_unknown_one_is_refused(
+    finished, base_toml, tmp_path, monkeypatch
+):
+    import uvms
+    from uvms.sweep.worker import run_chunk
 
-    monkeypatch.setattr(worker, "engines_supported", lambda: True)
-    assert worker.simulate_kwargs("compiled") == {"engine": "compiled"}
-    assert worker.simulate_kwargs(None) == {}
-    monkeypatch.setattr(worker, "engines_supported", lambda: False)  # a uvms without engines
-    assert worker.simulate_kwargs("python") == worker.simulate_kwargs("auto") == {}
-    args = ["sweep", "line-contact", "--out", str(tmp_path), "--param", "tip_stiffness=1:2:2"]
-    assert main([*args, "--engine", "compiled"]) == 2
-    assert "--engine compiled" in capsys.readouterr().err
+    d, _, _ = finished
+    seen = []
+    real = uvms.simulate
+
+    def spy(scenario, **kwargs):
+        seen.append(kwargs)
+        return real(scenario, **kwargs)
+
+    monkeypatch.setattr(uvms, "simulate", spy)
+    specs = list(d.runs())[:2]
+    for engine, want in (("compiled", {"engine": "compiled"}), (None, {})):
+        seen.clear()
+        answers = run_chunk(make_task(d, specs, engine, None))
+        assert [a["status"] for a in answers] == ["ok", "ok"]
+        assert seen == [want, want]  # None: simulate's own default, no argument
+    with pytest.raises(ValueError, match="--engine 'jax'"):
+        run_sweep(d, tmp_path, engine="jax", stream=io.StringIO())
     assert not (tmp_path / "results.csv").exists()
 
 
-def test_payloads_are_small_strings(finished):
+def test_tasks_are_chunks_of_small_strings(finished):
     d, out, _ = finished
-    spec = next(d.runs())
-    payload = make_payload(d, spec, "auto", None)
-    blob = pickle.dumps(payload)
-    assert len(blob) < 3 * len(d.scenario_toml) and b"Result" not in blob
-    assert {type(v) for v in payload.values()} <= {str, list, type(None)}
+    specs = list(d.runs())
+    task = make_task(d, specs, "auto", None)
+    blob = pickle.dumps(task)
+    # the base scenario travels once per chunk, not once per run
+    assert len(blob) < 2 * len(d.scenario_toml) and b"Result" not in blob
+    assert {type(v) for v in task.values()} <= {str, list, type(None)}
+    assert task["runs"] == [[s.run_id, list(s.overrides)] for s in specs]
+    assert all(isinstance(o, str) for _, ov in task["runs"] for o in ov)
 
 
 def test_cell_means_of_the_heat_map(base_toml):
@@ -225,6 +241,7 @@ def test_progress_rewrites_a_line_on_a_tty_and_prints_deciles_otherwise():
     assert "\r" not in log.getvalue()
 
 
+@pytest.mark.live
 def test_a_sweep_on_a_local_dask_cluster(tmp_path, capsys):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(

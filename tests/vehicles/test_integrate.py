@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from nomad_reference import nomad_ode
 from scipy.linalg import expm
 
 from uvms.vehicles import rov3, rov6
@@ -16,7 +17,7 @@ from uvms.vehicles.integrate import (
     rk4_stable_dt_rov6,
     rk4_step,
 )
-from uvms.vehicles.nomad import NomadParams, nomad_state_dot
+from uvms.vehicles.nomad import NomadParams
 from uvms.vehicles.rov3 import Rov3Params
 from uvms.vehicles.rov6 import Rov6Params
 
@@ -83,7 +84,7 @@ def test_rk4_stable_dt_edge_cases():
 
 
 def _yaw_run(p: Rov3Params, dt: float, r_star: float, n: int = 60) -> float:
-    tau = rov3.damping_matrix(p, [0.0, 0.0, r_star]) @ np.array([0.0, 0.0, r_star])
+    tau = np.array([0.0, 0.0, (p.d_lin[2] + p.d_quad[2] * r_star) * r_star])  # D(nu) nu (3.14)
     nu = np.array([0.0, 0.0, r_star + 1e-6])
     for _ in range(n):
         nu = rk4_step(lambda x: rov3.nu_dot(p, x, tau), nu, dt)
@@ -146,7 +147,7 @@ def test_nomad_limit_matches_rk4_simulation():
     def error_after(step):
         x = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
         for _ in range(100):
-            x = rk4_step(nomad_state_dot, x, step, params, cmd)
+            x = rk4_step(nomad_ode, x, step, params, cmd)
         return abs(x[3] - 0.1)
 
     assert error_after(0.97 * dt) < 1e-3

@@ -4,19 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from nomad_reference import nomad_ode
 
 from uvms.frames import R_wv
 from uvms.spatial import rot_x
 from uvms.vehicles.integrate import rk4_step
-from uvms.vehicles.nomad import (
-    NomadParams,
-    NomadState,
-    nomad_acceleration,
-    nomad_state_dot,
-    nomad_step,
-    rov_emulation_command,
-    saturate_command,
-)
+from uvms.vehicles.nomad import NomadParams, NomadState, nomad_step, rov_emulation_command
 
 RNG_SEED = 2002
 
@@ -89,7 +82,7 @@ def test_limits_never_exceeded():
 
 
 def test_exact_step_agrees_with_fine_rk4_of_the_ode():
-    """nomad_step (closed form) against RK4 of nomad_state_dot at a fine step."""
+    """nomad_step (closed form) against RK4 of the ODE of fig. 3.4 at a fine step."""
     params = NomadParams()
     rng = np.random.default_rng(RNG_SEED + 1)
     state = NomadState(eta=(0.5, -0.2, 0.3), eta_dot=(0.1, 0.0, -0.5))
@@ -98,7 +91,7 @@ def test_exact_step_agrees_with_fine_rk4_of_the_ode():
         cmd = rng.normal(scale=(1.0, 1.0, 4.0))
         state = nomad_step(params, state, cmd, 0.14)
         for _ in range(1400):
-            x = rk4_step(nomad_state_dot, x, 1e-4, params, cmd)
+            x = rk4_step(nomad_ode, x, 1e-4, params, cmd)
         np.testing.assert_allclose(state.eta, x[:3], atol=2e-6)
         np.testing.assert_allclose(state.eta_dot, x[3:], atol=2e-6)
 
@@ -130,18 +123,25 @@ def test_pose_integrates_velocity():
     np.testing.assert_allclose(etas, traps, atol=1e-8)
 
 
-def test_saturate_command():
+def test_the_command_is_saturated():
+    """A command beyond the speed limits is reached as its saturation: the planar part scaled
+    to v_max (direction kept), the yaw rate clipped to omega_max."""
     params = NomadParams(v_max=1.0, omega_max=2.0)
-    c = saturate_command(params, [3.0, 4.0, -5.0])
-    np.testing.assert_allclose(c, [0.6, 0.8, -2.0])
-    np.testing.assert_array_equal(saturate_command(params, [0.1, 0.2, 0.3]), [0.1, 0.2, 0.3])
+    end = nomad_step(params, NomadState(), [3.0, 4.0, -5.0], 50.0)  # long after the lag
+    np.testing.assert_allclose(end.eta_dot, [0.6, 0.8, -2.0], atol=1e-12)
+    end = nomad_step(params, NomadState(), [0.1, 0.2, 0.3], 50.0)
+    np.testing.assert_allclose(end.eta_dot, [0.1, 0.2, 0.3], atol=1e-12)
 
 
-def test_acceleration_is_clipped_lag():
+def test_acceleration_is_the_clipped_lag():
+    """From rest, over a step short against tau_s, the velocity grows at the lag's rate
+    (cmd / tau_s) when that is within a_max, else at a_max along the command's direction."""
     params = NomadParams(tau_s=0.1, a_max=1.0, alpha_max=2.0)
-    np.testing.assert_allclose(nomad_acceleration(params, [0, 0, 0], [0.05, 0, 0.1]), [0.5, 0, 1])
-    a = nomad_acceleration(params, [0, 0, 0], [0.3, 0.4, 1.0])
-    np.testing.assert_allclose(a, [0.6, 0.8, 2.0])
+    h = 1e-6
+    small = nomad_step(params, NomadState(), [0.05, 0.0, 0.1], h)
+    np.testing.assert_allclose(small.eta_dot / h, [0.5, 0.0, 1.0], rtol=1e-4)
+    big = nomad_step(params, NomadState(), [0.3, 0.4, 1.0], h)
+    np.testing.assert_allclose(big.eta_dot / h, [0.6, 0.8, 2.0], rtol=1e-9)
 
 
 def test_rov_emulation_command_rotates_body_velocity():

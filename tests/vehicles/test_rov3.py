@@ -17,12 +17,30 @@ def _f3(nu: np.ndarray, p: Rov3Params, tau: np.ndarray) -> np.ndarray:
     return rov3.nu_dot(p, nu, tau)
 
 
+# The thesis's matrices, written out here as the reference the model is checked against.
+def _M(p: Rov3Params) -> np.ndarray:
+    """(3.13): M = diag(m1, m2, m6)."""
+    return np.diag(p.m)
+
+
+def _C(p: Rov3Params, nu) -> np.ndarray:
+    """(3.12): C(nu) = [[0, 0, -m2 v], [0, 0, m1 u], [m2 v, -m1 u, 0]]."""
+    u, v, _ = nu
+    m1, m2, _ = p.m
+    return np.array([[0.0, 0.0, -m2 * v], [0.0, 0.0, m1 * u], [m2 * v, -m1 * u, 0.0]])
+
+
+def _D(p: Rov3Params, nu) -> np.ndarray:
+    """(3.14): D(nu) = diag(d_lin_i + d_quad_i |nu_i|)."""
+    return np.diag(p.d_lin + p.d_quad * np.abs(np.asarray(nu, dtype=float)))
+
+
 def test_defaults_are_table_6_1():
     p = Rov3Params()
     np.testing.assert_array_equal(p.m, [215.0, 265.0, 80.0])
     np.testing.assert_array_equal(p.d_lin, [70.0, 100.0, 50.0])
     np.testing.assert_array_equal(p.d_quad, [100.0, 200.0, 100.0])
-    np.testing.assert_array_equal(rov3.mass_matrix(p), np.diag([215.0, 265.0, 80.0]))
+    np.testing.assert_array_equal(_M(p), np.diag([215.0, 265.0, 80.0]))
 
 
 def test_params_are_read_only():
@@ -33,20 +51,9 @@ def test_params_are_read_only():
         p.m = np.ones(3)  # type: ignore[misc]
 
 
-def test_coriolis_product_is_3_12():
-    """C(nu) nu of (3.12): (-m2 v r, m1 u r, m2 v u - m1 u v), written out from the thesis."""
-    p = Rov3Params()
-    rng = np.random.default_rng(RNG_SEED)
-    for _ in range(20):
-        u, v, r = rng.normal(size=3)
-        m1, m2, _ = p.m
-        expected = np.array([-m2 * v * r, m1 * u * r, m2 * v * u - m1 * u * v])
-        nu = np.array([u, v, r])
-        np.testing.assert_allclose(rov3.coriolis_matrix(p, nu) @ nu, expected, atol=1e-12)
-
-
-def test_coriolis_is_the_planar_block_of_3_11():
-    """(3.11): the 6x6 C(nu) of (3.4a) with M = diag(m1, m2, m3, m4, m5, m6), on a planar nu."""
+def test_nu_dot_has_the_planar_block_of_3_11():
+    """(3.11): the 6x6 C(nu) of (3.4a) with M = diag(m1, m2, m3, m4, m5, m6), on a planar nu,
+    gives the Coriolis terms of the planar model: M nu_dot = tau - [C6 nu6]_(x,y,yaw) - D nu."""
     p = Rov3Params(m=(200.0, 300.0, 50.0))
     m1, m2, m6 = p.m
     rng = np.random.default_rng(RNG_SEED + 1)
@@ -60,28 +67,22 @@ def test_coriolis_is_the_planar_block_of_3_11():
         full = C6 @ nu6
         nu = np.array([u, v, r])
         np.testing.assert_allclose(full[[2, 3, 4]], 0.0, atol=1e-12)
-        np.testing.assert_allclose(rov3.coriolis_matrix(p, nu) @ nu, full[[0, 1, 5]], atol=1e-12)
+        tau = rng.normal(scale=50.0, size=3)
+        expected = (tau - full[[0, 1, 5]] - _D(p, nu) @ nu) / p.m
+        np.testing.assert_allclose(rov3.nu_dot(p, nu, tau), expected, rtol=1e-12, atol=1e-12)
 
 
-def test_coriolis_skew_symmetric_and_workless():
+def test_damping_is_3_14_per_axis():
+    """With one axis moving alone (no Coriolis term), nu_dot is (tau - (d_lin + d_quad |x|) x)
+    / m on that axis (3.14, the hand values of table 6.1)."""
     p = Rov3Params()
-    rng = np.random.default_rng(RNG_SEED + 2)
-    for _ in range(50):
-        nu = rng.normal(scale=2.0, size=3)
-        C = rov3.coriolis_matrix(p, nu)
-        np.testing.assert_allclose(C, -C.T, atol=0.0)
-        assert abs(nu @ C @ nu) <= 1e-12 * (1.0 + nu @ nu) * np.max(p.m)
-
-
-def test_damping_matrix_is_3_14_and_positive_definite():
-    p = Rov3Params()
-    nu = np.array([0.3, -0.2, 0.5])
-    expected = np.diag([70 + 100 * 0.3, 100 + 200 * 0.2, 50 + 100 * 0.5])
-    np.testing.assert_allclose(rov3.damping_matrix(p, nu), expected)
-    rng = np.random.default_rng(RNG_SEED + 3)
-    for _ in range(20):
-        y = rng.normal(size=3)
-        assert y @ rov3.damping_matrix(p, rng.normal(size=3)) @ y > 0.0
+    for axis, (m, dl, dq) in enumerate(((215, 70, 100), (265, 100, 200), (80, 50, 100))):
+        for x in (0.3, -0.2):
+            nu = np.zeros(3)
+            nu[axis] = x
+            a = rov3.nu_dot(p, nu, np.zeros(3))
+            assert a[axis] == pytest.approx(-(dl + dq * abs(x)) * x / m, rel=1e-14)
+            assert np.all(np.delete(a, axis) == 0.0)
 
 
 def test_nu_dot_satisfies_3_8():
@@ -93,9 +94,9 @@ def test_nu_dot_satisfies_3_8():
         nu_before, tau_before = nu.copy(), tau.copy()
         a = rov3.nu_dot(p, nu, tau)
         residual = (
-            rov3.mass_matrix(p) @ a
-            + rov3.coriolis_matrix(p, nu) @ nu
-            + rov3.damping_matrix(p, nu) @ nu
+            _M(p) @ a
+            + _C(p, nu) @ nu
+            + _D(p, nu) @ nu
             - tau
         )
         np.testing.assert_allclose(residual, 0.0, atol=1e-9)
@@ -113,7 +114,7 @@ def test_energy_rate_is_damping_power():
         tau = rng.normal(scale=50.0, size=3)
         a = rov3.nu_dot(p, nu, tau)
         dT = (rov3.kinetic_energy(p, nu + h * a) - rov3.kinetic_energy(p, nu - h * a)) / (2 * h)
-        expected = nu @ tau - nu @ rov3.damping_matrix(p, nu) @ nu
+        expected = nu @ tau - nu @ _D(p, nu) @ nu
         assert dT == pytest.approx(expected, rel=1e-6, abs=1e-6)
 
 
@@ -138,8 +139,8 @@ def test_steady_velocity_solves_damping_equation_against_root():
     for _ in range(20):
         tau = rng.normal(scale=80.0, size=3)
         nu = rov3.steady_velocity(p, tau)
-        np.testing.assert_allclose(rov3.damping_matrix(p, nu) @ nu, tau, rtol=1e-12, atol=1e-10)
-        sol = root(lambda x, t=tau: rov3.damping_matrix(p, x) @ x - t, x0=np.zeros(3), tol=1e-13)
+        np.testing.assert_allclose(_D(p, nu) @ nu, tau, rtol=1e-12, atol=1e-10)
+        sol = root(lambda x, t=tau: _D(p, x) @ x - t, x0=np.zeros(3), tol=1e-13)
         assert sol.success
         np.testing.assert_allclose(nu, sol.x, rtol=1e-9, atol=1e-12)
 
@@ -195,7 +196,7 @@ def test_straight_surge_loses_stability_at_munk_threshold():
     assert u_c == pytest.approx(0.682, abs=1e-3)
     for u, stable in ((0.9 * u_c, True), (1.1 * u_c, False)):
         nu0 = np.array([u, 0.0, 0.0])
-        tau = rov3.damping_matrix(p, nu0) @ nu0  # holds the steady surge
+        tau = _D(p, nu0) @ nu0  # holds the steady surge
         h = 1e-7
         J = np.column_stack(
             [

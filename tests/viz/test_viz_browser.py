@@ -16,6 +16,8 @@ from matplotlib import image as mpimg
 
 from uvms.viz import write_replay
 
+pytestmark = pytest.mark.live  # a headless chromium driven by Playwright
+
 CHROMIUM = shutil.which("chromium")
 ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox"]
 

@@ -13,7 +13,6 @@ from types import MappingProxyType
 from typing import Literal
 
 import numpy as np
-from scipy.optimize import minimize
 
 from uvms import _validate
 from uvms.arms.base import Arm
@@ -160,6 +159,8 @@ def optimize_posture(
     scale = float(w_starts.max()) if w_starts.max() > 0.0 else 1.0
 
     best_x, best_w = starts[int(np.argmax(w_starts))], float(w_starts.max())
+    from scipy.optimize import minimize  # 0.4 s to import: only when optimising
+
     for x0 in starts:
         res = minimize(
             lambda x: -w(full(x)) / scale,

@@ -1,4 +1,4 @@
-"""Benchmarks of the simulator's hot paths, side by side, with ratios (issue 5).
+"""Benchmarks of the simulator's hot paths, side by side, with ratios (issues 5 and 11).
 
 Each figure is the median over repeats of a time per call (or per plant step), measured in
 the same process and run, so that the ratios compare like with like:
@@ -12,6 +12,11 @@ the same process and run, so that the ratios compare like with like:
   on a short run, the compiled engine on the whole 25 s ``line-contact`` run (1 ms steps),
   whole ``simulate()`` call (packing, noise table, result) and tick-loop kernel alone, with
   its factor over real time;
+- a 6-joint URDF arm (the package's ``zebra_zero.urdf``, the generic chain kernel) in the
+  compiled loop against the closed-form Zebra-Zero (:mod:`uvms.bench.urdf`; skipped, with
+  the reason, where the compiled engine does not take a URDF arm);
+- a sweep's overhead over its runs' own compute: 400 full ``line-contact`` runs on 2 local
+  workers (100 with ``quick``) against one run alone (:mod:`uvms.bench.sweep`);
 - the compiled engine's first call in fresh processes: whether numba's on-disk cache was
   used (no compilation) and how long import plus first run took; and (not with ``quick``)
   one process with an empty cache directory, which shows the compile time.
@@ -105,7 +110,9 @@ def _kinematics(quick: bool) -> dict[str, float]:
 
 
 def _rov(quick: bool) -> dict[str, float]:
-    from uvms.bench.kernels import rov_loop, rov_params_array
+    from uvms.bench.kernels import rov_loop
+    from uvms.kernels.records import record
+    from uvms.scenarios.schema import RovSpec
     from uvms.vehicles import Rov3Params, rk4_step, rov3
 
     p = Rov3Params()
@@ -113,11 +120,11 @@ def _rov(quick: bool) -> dict[str, float]:
     nu = np.array([0.1, 0.05, 0.02])
     dt = 0.001
     number, repeat = (200, 5) if quick else (2000, 9)
-    fp = rov_params_array(p.m, p.d_lin, p.d_quad)
+    rov = record(RovSpec(tuple(p.m), tuple(p.d_lin), tuple(p.d_quad)))
     nu_t, tau_t = tuple(nu), tuple(tau)
     n = 100_000
-    rov_loop(fp, nu_t, tau_t, dt, 10)
-    got = np.array(rov_loop(fp, nu_t, tau_t, dt, 1))
+    rov_loop(rov, nu_t, tau_t, dt, 10)
+    got = np.array(rov_loop(rov, nu_t, tau_t, dt, 1))
     want = rk4_step(lambda x: rov3.nu_dot(p, x, tau), nu, dt)
     if not np.allclose(got, want, rtol=0, atol=1e-15):
         raise RuntimeError("the compiled RK4 step differs from vehicles.rk4_step")
@@ -125,7 +132,7 @@ def _rov(quick: bool) -> dict[str, float]:
         "rov_numpy_s": _per_call(
             lambda: rk4_step(lambda x: rov3.nu_dot(p, x, tau), nu, dt), number, repeat
         ),  # fmt: skip
-        "rov_compiled_loop_s": _per_call(lambda: rov_loop(fp, nu_t, tau_t, dt, n), 1, repeat) / n,
+        "rov_compiled_loop_s": _per_call(lambda: rov_loop(rov, nu_t, tau_t, dt, n), 1, repeat) / n,
     }
 
 
@@ -172,7 +179,7 @@ def _closed_loop(quick: bool) -> dict[str, Any]:
 _FRESH = (
     "import time; t0 = time.perf_counter(); "
     "from uvms.scenarios import load_scenario; from uvms.sim import simulate; "
-    "from uvms.sim.compiled.loop import run_ticks; "
+    "from uvms.kernels.loop import run_ticks; "
     "r = simulate(load_scenario('line-contact'), engine='compiled'); "
     "import json; print(json.dumps({'s': time.perf_counter() - t0, "
     "'hits': sum(run_ticks.stats.cache_hits.values()), "
@@ -198,8 +205,14 @@ def _cold_process() -> dict[str, Any]:
         return _fresh_process({**os.environ, "NUMBA_CACHE_DIR": tmp})
 
 
-def run_benchmarks(quick: bool = False, fresh: bool = True) -> dict[str, Any]:
-    """Every figure (seconds) and the ratios; ``quick`` for fewer repeats, shorter runs."""
+def run_benchmarks(quick: bool = False, fresh: bool = True, sweep: bool = True) -> dict[str, Any]:
+    """Every figure (seconds) and the ratios; ``quick`` for fewer repeats, shorter runs.
+
+    fresh: also time fresh processes (cache use); sweep: also time a sweep (its overhead).
+    """
+    from uvms.bench.sweep import sweep_overhead
+    from uvms.bench.urdf import urdf_vs_closed_form
+
     res: dict[str, Any] = {
         "machine": {
             "python": platform.python_version(),
@@ -211,6 +224,9 @@ def run_benchmarks(quick: bool = False, fresh: bool = True) -> dict[str, Any]:
     res.update(_kinematics(quick))
     res.update(_rov(quick))
     res.update(_closed_loop(quick))
+    res.update(urdf_vs_closed_form(repeat=3 if quick else 9))
+    if sweep:
+        res.update(sweep_overhead(n_runs=100 if quick else 400, workers=2))
     if fresh:
         res["fresh_processes"] = _fresh_processes()
         if not quick:
@@ -224,16 +240,28 @@ def run_benchmarks(quick: bool = False, fresh: bool = True) -> dict[str, Any]:
         "step_python_over_compiled": res["step_python_s"] / step_c,
         "step_compiled_over_pinocchio_call": step_c / pin_s,
     }
+    for key in (
+        "urdf_over_closed_form", "urdf_kernel_over_closed_form",
+        "sweep_wall_over_runs_compute", "sweep_overhead",
+        "sweep_cpu_over_runs_compute",
+    ):  # fmt: skip
+        if key in res:
+            res["ratios"][key] = res[key]
     res["targets"] = {
         "step_at_most_1us": step_c <= 1e-6,
         "step_not_slower_than_pinocchio_call": step_c <= pin_s,
         "realtime_factor_at_least_1000": res["realtime_factor"] >= 1000.0,
-        "second_process_does_not_compile": bool(
-            fresh
-            and res["fresh_processes"][1]["misses"] == 0
-            and res["fresh_processes"][1]["hits"] > 0
-        ),  # fmt: skip
     }
+    if fresh:
+        second = res["fresh_processes"][1]
+        res["targets"]["second_process_does_not_compile"] = bool(
+            second["misses"] == 0 and second["hits"] > 0
+        )
+    if "urdf_over_closed_form" in res:
+        res["targets"]["urdf_within_1_5x_of_closed_form"] = res["urdf_over_closed_form"] <= 1.5
+        res["targets"]["urdf_signals_within_1e-6"] = res["urdf_max_signal_diff"] <= 1e-6
+    if "sweep_overhead" in res:
+        res["targets"]["sweep_overhead_at_most_30pct"] = res["sweep_overhead"] <= 0.30
     return res
 
 
@@ -268,6 +296,32 @@ def format_table(r: dict[str, Any]) -> str:
         f"= {r['realtime_factor']:.0f}x faster than real time"
     )
     lines.append(f"ROV step NumPy / compiled: {r['ratios']['rov_numpy_over_compiled']:.0f}x")
+    lines.append(
+        "plant step (compiled, 25 s line-contact) / one Pinocchio FK+Jacobian call: "
+        f"{r['ratios']['step_compiled_over_pinocchio_call']:.3f}"
+    )
+    if "urdf_over_closed_form" in r:
+        lines.append(
+            f"URDF arm ({r['urdf_joints']} joints) / closed-form Zebra-Zero, 25 s "
+            f"line-contact compiled: {r['urdf_run_s'] * 1e3:.1f} / "
+            f"{r['urdf_closed_form_run_s'] * 1e3:.1f} ms = {r['urdf_over_closed_form']:.2f}x "
+            f"(tick loop alone {r['urdf_kernel_over_closed_form']:.2f}x; largest signal "
+            f"difference {r['urdf_max_signal_diff']:.1e})"
+        )
+    elif "urdf_skipped" in r:
+        lines.append(f"URDF arm: skipped, {r['urdf_skipped']}")
+    if "sweep_overhead" in r:
+        w, n = r["sweep_workers"], r["sweep_runs"]
+        lines.append(
+            f"sweep: {n} runs of 25 s line-contact on {w} workers in {r['sweep_wall_s']:.2f} s "
+            f"= {r['sweep_wall_per_run_s'] * 1e3:.1f} ms per run against "
+            f"{r['sweep_single_run_s'] * 1e3:.1f} ms for one run alone: wall / (runs x run) = "
+            f"{r['sweep_wall_over_runs_compute']:.3f} (1/{w} at best), overhead "
+            f"{r['sweep_overhead']:+.0%} over a perfect split (fixed "
+            f"{r['sweep_fixed_s']:.2f} s; a run in a worker "
+            f"{r['sweep_per_run_in_worker_s'] * 1e3:.1f} ms; CPU time / (runs x run's CPU) "
+            f"{r['sweep_cpu_over_runs_compute']:.2f})"
+        )
     lines.append(
         f"first compiled run in this process (compile or cache load): "
         f"{r['first_call_in_process_s']:.2f} s"

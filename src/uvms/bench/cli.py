@@ -16,6 +16,7 @@ def add_commands(sub: argparse._SubParsersAction, set_help: str) -> None:
     p.add_argument(
         "--no-fresh", action="store_true", help="skip the two fresh-process (cache) runs"
     )
+    p.add_argument("--no-sweep", action="store_true", help="skip the sweep (400 runs on 2 workers)")
     p.set_defaults(func=_bench)
 
 
@@ -25,7 +26,7 @@ def _bench(args: argparse.Namespace) -> int:
     if args.out is not None and not args.out.endswith(".json"):
         print(f"uvms: error: --out: expected a .json file, got {args.out!r}", file=sys.stderr)
         return 2
-    r = run_benchmarks(quick=args.quick, fresh=not args.no_fresh)
+    r = run_benchmarks(quick=args.quick, fresh=not args.no_fresh, sweep=not args.no_sweep)
     print(format_table(r))
     if args.out is not None:
         print(f"wrote {write_json(r, args.out)}")

@@ -1,28 +1,28 @@
-"""Compiled kernels timed by the benchmarks (numba, cached): kinematics and one ROV step.
+"""Compiled loops timed by the benchmarks: they call the library's kernels, they restate none.
 
 ``kin_tool`` computes what the per-call kinematics benchmark asks of every implementation:
 the tool pose ``T_be``, the 6x6 geometric tool Jacobian in b (Eq. 2.15-2.18) and the
 manipulability ``|det J_p|`` (6.3), from the closed form of appendix D
-(:mod:`uvms.kernels.zebra`), writing into caller-owned arrays (no allocation).
+(:mod:`uvms.kernels.zebra`), writing into caller-owned arrays (no allocation). ``rov_loop``
+repeats the ROV's RK4 step :func:`uvms.kernels.rov.rk4_nu` (3.8) in a compiled loop.
 """
 
 from __future__ import annotations
 
-from numba import njit
-
+from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import det3, mm, mv, skew
+from uvms.kernels.rov import rk4_nu
 from uvms.kernels.zebra import fk_wrist, jacobian_wrist
-from uvms.sim.compiled import layout as L
-from uvms.sim.compiled.plant import _rk4_nu
 
 __all__ = ["kin_tool", "kin_loop", "rov_loop"]
 
-_JIT = {"cache": True, "nogil": True}
 
-
-@njit(**_JIT)
+@kernel
 def kin_tool(q, L1, L2, L3, T, J):
-    """Tool pose into T (4, 4), tool Jacobian into J (6, 6); returns |det J_p| (m^3)."""
+    """Tool pose into T (4, 4), tool Jacobian in b into J (6, 6); returns |det J_p| (m^3).
+
+    q: (6,) joint angles (rad); L1, L2, L3: link lengths (m, appendix D).
+    """
     R, x = fk_wrist(q, L1, L2)
     for i in range(3):
         for j in range(3):
@@ -44,7 +44,7 @@ def kin_tool(q, L1, L2, L3, T, J):
     return abs(det3(J11))
 
 
-@njit(**_JIT)
+@kernel
 def kin_loop(qs, L1, L2, L3, T, J):
     """kin_tool over the rows of qs (n, 6); returns a checksum (keeps the work alive)."""
     acc = 0.0
@@ -53,21 +53,13 @@ def kin_loop(qs, L1, L2, L3, T, J):
     return acc
 
 
-@njit(**_JIT)
-def rov_loop(fp, nu0, tau, dt, n):
-    """n RK4 steps of the 3-DOF ROV (3.8) from nu0 under tau (3-tuples); returns nu."""
+@kernel
+def rov_loop(rov, nu0, tau, dt, n):
+    """n RK4 steps (3.8) from nu0 under tau (3-tuples, v frame) over dt (s); returns nu.
+
+    rov: the record of :class:`uvms.scenarios.schema.RovSpec` (``uvms.kernels.records``).
+    """
     nu = nu0
     for _ in range(n):
-        nu = _rk4_nu(fp, nu, tau, dt)
+        nu = rk4_nu(rov, nu, tau, dt)
     return nu
-
-
-def rov_params_array(m, d_lin, d_quad):
-    """A parameter array with the ROV's numbers at the compiled engine's offsets."""
-    import numpy as np
-
-    fp = np.zeros(L.N_FLOAT)
-    fp[L.P_M : L.P_M + 3] = m
-    fp[L.P_DLIN : L.P_DLIN + 3] = d_lin
-    fp[L.P_DQUAD : L.P_DQUAD + 3] = d_quad
-    return fp

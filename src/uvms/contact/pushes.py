@@ -3,17 +3,22 @@
 The thesis gives no force profile for the push (8.1.1, 8.1.2); this module gives a smooth one:
 a raised-cosine ramp up over ``rise_time``, a flat top, and a mirrored ramp down, zero outside.
 Its value and its first derivative are continuous when ``rise_time > 0``.
+
+The profile is written once, in the kernel :func:`uvms.kernels.contact.push_force` (over the
+records of :class:`uvms.scenarios.schema.PushSpec`); the functions here are its wrappers.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
 
 from uvms import _validate
+from uvms.kernels import contact as contact_kernels
+from uvms.kernels import records
+from uvms.scenarios.schema import PushSpec
 
 __all__ = ["Push", "push_force"]
 
@@ -43,19 +48,13 @@ class Push:
                 f"rise_time: 2 * rise_time must be <= duration ({self.duration!r}), got {rise!r}"
             )
         object.__setattr__(self, "rise_time", rise)
+        # the kernel's record of this push, and of the same push with a unit force (profile)
+        unit = PushSpec(self.t_start, self.duration, (1.0, 0.0, 0.0), rise)
+        object.__setattr__(self, "_unit", records.array_of((unit,), unit))
 
     def profile(self, t: float) -> float:
         """Dimensionless envelope in [0, 1] at time ``t`` (s): 0 outside, 1 on the flat top."""
-        tau = float(t) - self.t_start
-        if tau < 0.0 or tau >= self.duration:
-            return 0.0
-        rise = self.rise_time
-        if rise == 0.0:
-            return 1.0
-        edge = min(tau, self.duration - tau)
-        if edge >= rise:
-            return 1.0
-        return 0.5 * (1.0 - math.cos(math.pi * edge / rise))
+        return float(contact_kernels.push_force(self._unit, float(t))[0])
 
     def force(self, t: float) -> np.ndarray:
         """Force of this push on the tool at time ``t`` (s), (3,) in w (N)."""
@@ -65,7 +64,7 @@ class Push:
 def push_force(pushes: Iterable[Push], t: float) -> np.ndarray:
     """Sum of the forces of ``pushes`` at time ``t`` (s), (3,) in w (N); zeros if none."""
     t = _validate.finite_scalar("t", t)
-    total = np.zeros(3)
-    for push in pushes:
-        total = total + push.force(t)
-    return total
+    specs = tuple(PushSpec(p.t_start, p.duration, tuple(p.force_w), p.rise_time) for p in pushes)
+    if not specs:
+        return np.zeros(3)
+    return np.array(contact_kernels.push_force(records.array_of(specs, specs[0]), t))

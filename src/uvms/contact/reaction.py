@@ -4,13 +4,16 @@ The wrench the environment exerts on the tool reaches the vehicle through the ar
 the arm's own dynamics are neglected, as in the thesis). Written in the vehicle frame v about
 the vehicle's origin, it is the external wrench ``tau_E`` of Eq. (3.8); its direction drives the
 force alignment of the heading (4.52)-(4.57).
+
+The law is written once, in the kernel :func:`uvms.kernels.reaction.tau_e`;
+:func:`wrench_on_vehicle` is its wrapper for NumPy callers.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from uvms.spatial import transport_wrench
+from uvms.kernels import reaction as reaction_kernels
 
 __all__ = ["wrench_on_vehicle", "planar_wrench"]
 
@@ -26,8 +29,11 @@ def wrench_on_vehicle(
     the origin of v (N, N m). Any frame can stand for e: for the sensor's reading pass
     ``R_vp`` and ``v_x_p`` (the wrist frame and centre).
     """
-    wrench_e = np.concatenate((np.asarray(f_e, dtype=float), np.asarray(m_e, dtype=float)))
-    return transport_wrench(wrench_e, R_ve, x_e_v)
+    R = tuple(float(v) for v in np.asarray(R_ve, dtype=float).reshape(9))
+    x = tuple(float(v) for v in np.asarray(x_e_v, dtype=float).reshape(3))
+    w = tuple(float(v) for v in np.concatenate((np.ravel(f_e), np.ravel(m_e))).astype(float))
+    f_v, m_v = reaction_kernels.tau_e(R, x, w)
+    return np.array([*f_v, *m_v])
 
 
 def planar_wrench(tau_E: np.ndarray) -> np.ndarray:

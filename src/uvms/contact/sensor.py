@@ -22,7 +22,10 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from uvms import _validate
-from uvms.spatial import transport_wrench
+from uvms.kernels import contact as contact_kernels
+from uvms.kernels import records
+from uvms.kernels import sensor as sensor_kernels
+from uvms.scenarios.schema import SensorSpec
 
 __all__ = [
     "contact_wrench_in_wrist",
@@ -44,13 +47,16 @@ def contact_wrench_in_wrist(
     (the tool tip: the deformed tip ``Contact.x_tip_w``, or the rigid ``T_wp p_x_e`` with
     ``p_x_e = (0, 0, L3)`` of Eq. (D.8); they differ by the tip's deflection) in w (m).
     Returns (6,) ``[f_p; m_p]`` (N, N m) with ``f_p = R_pw f_w`` and
-    ``m_p = p_x_c x f_p``: the force taken about c in world axes, carried to the origin of p by
-    :func:`uvms.spatial.transport_wrench`.
+    ``m_p = p_x_c x f_p``: the force taken about c, carried to the origin of p, by the kernel
+    :func:`uvms.kernels.contact.wrench_wrist`.
     """
-    R_pw = np.asarray(R_wp, dtype=float).T
-    x_c_p = R_pw @ (np.asarray(x_c_w, dtype=float) - np.asarray(x_p_w, dtype=float))
-    wrench_c = np.concatenate((np.asarray(force_w, dtype=float), np.zeros(3)))
-    return transport_wrench(wrench_c, R_pw, x_c_p)
+    R = tuple(float(v) for v in np.asarray(R_wp, dtype=float).reshape(9))
+    return np.array(contact_kernels.wrench_wrist(R, _t3(x_p_w), _t3(x_c_w), _t3(force_w)))
+
+
+def _t3(v) -> tuple[float, float, float]:
+    a = np.asarray(v, dtype=float).reshape(3)
+    return (float(a[0]), float(a[1]), float(a[2]))
 
 
 def _saturation(value: object) -> np.ndarray:
@@ -107,6 +113,14 @@ class ForceSensorParams:
         if seed != int(seed):
             raise ValueError(f"seed: must be an integer, got {self.seed!r}")
         object.__setattr__(self, "seed", int(seed))
+        # the kernels' numbers: the [sensor] record, the limits, the filter factor a
+        spec = SensorSpec(tuple(self.bias), tuple(self.noise_std), self.time_constant,
+                          (0.0,) * 6, self.sample_rate_hz, self.seed)  # fmt: skip
+        object.__setattr__(self, "_record", records.record(spec))
+        object.__setattr__(self, "_limit", np.array(self.saturation, dtype=float))
+        T = self.time_constant
+        a = math.exp(-1.0 / (self.sample_rate_hz * T)) if T > 0.0 else 0.0
+        object.__setattr__(self, "_a", a)
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,13 +156,26 @@ class ForceReading(NamedTuple):
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.array(a)
     a.setflags(write=False)
     return a
 
 
-def _saturate(params: ForceSensorParams, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    lim = params.saturation
-    return _frozen(np.clip(y, -lim, lim)), _frozen(np.abs(y) > lim)
+def _record_of(state: ForceSensorState) -> np.record:
+    """The kernel's state record of ``state`` (its cached powers recomputed)."""
+    ss = sensor_kernels.init_sensor_state()
+    ss.y[:] = state.y
+    ss.out[:] = state.output
+    ss.saturated[:] = state.saturated
+    ss.t_filter = state.t_filter
+    ss.k_last = -1.0 if state.k_last is None else float(state.k_last)
+    return ss
+
+
+def _state_of(ss: np.record, rng_state: dict[str, Any]) -> ForceSensorState:
+    k = None if ss.k_last < 0.0 else int(ss.k_last)
+    return ForceSensorState(_frozen(ss.y), _frozen(ss.out), _frozen(ss.saturated != 0.0),
+                            float(ss.t_filter), k, rng_state)  # fmt: skip
 
 
 def sensor_init(
@@ -161,10 +188,10 @@ def sensor_init(
     """
     t0 = _validate.finite_scalar("t0", t0)
     w0 = np.zeros(6) if wrench_p0 is None else _validate.vector("wrench_p0", wrench_p0, 6)
-    y = _frozen(w0 + params.bias)
-    output, saturated = _saturate(params, y)
-    rng_state = np.random.PCG64(params.seed).state
-    return ForceSensorState(y, output, saturated, t0, None, rng_state)
+    ss = sensor_kernels.init_sensor_state()
+    sensor_kernels.sensor_init(ss, params._record, params._limit, tuple(float(v) for v in w0),
+                               t0)  # fmt: skip
+    return _state_of(ss, np.random.PCG64(params.seed).state)
 
 
 def sensor_step(
@@ -195,32 +222,19 @@ def sensor_step(
         raise ValueError(f"wrench_true_p: expected shape (6,), got {w.shape}")
     if not np.all(np.isfinite(w)):
         return ForceReading(state.output, state.saturated, False, True), state
-    k = math.floor(t * params.sample_rate_hz + 1e-6)
+    k = math.floor(t * params.sample_rate_hz + 1e-6)  # the sample due now (the kernel's rule)
     if state.k_last is not None:
         if k < state.k_last:
             raise ValueError(f"t: {t!r} is before the last sample (index {state.k_last})")
         if k == state.k_last:
             return ForceReading(state.output, state.saturated, False, False), state
-    t_sample = k / params.sample_rate_hz
-    # samples taken since the filter state, each one step of y <- a y + (1 - a) (u + noise)
-    m = round((t_sample - state.t_filter) * params.sample_rate_hz)
     bit_gen = np.random.PCG64(0)
     bit_gen.state = state.rng_state
-    n = np.random.Generator(bit_gen).standard_normal(6)
-    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is checked below
-        u = w + params.bias
-        if params.time_constant > 0.0:
-            a = math.exp(-1.0 / (params.sample_rate_hz * params.time_constant))
-            a_m = a**m
-            # m filter steps at once, exactly: the noise of the m samples adds up to one Gaussian
-            # of variance std^2 (1 - a)^2 sum_i a^(2i) = std^2 (1 - a)(1 - a^(2m)) / (1 + a).
-            gain = math.sqrt((1.0 - a) * (1.0 - a_m * a_m) / (1.0 + a))
-            y = a_m * state.y + (1.0 - a_m) * u + gain * params.noise_std * n
-        else:
-            y = u + params.noise_std * n
-    if not np.all(np.isfinite(y)):  # overflow: the filter never keeps a non-finite value
+    noise = np.random.Generator(bit_gen).standard_normal((1, 6))  # this sample's draw
+    ss = _record_of(state)
+    sensor_kernels.sensor_step(ss, params._record, params._limit, params._a,
+                               tuple(float(v) for v in w), t, noise)  # fmt: skip
+    if ss.noise_i == 0.0:  # not taken: the filter would overflow (state and noise kept)
         return ForceReading(state.output, state.saturated, False, True), state
-    y = _frozen(y)
-    output, saturated = _saturate(params, y)
-    new_state = ForceSensorState(y, output, saturated, t_sample, k, bit_gen.state)
-    return ForceReading(output, saturated, True, False), new_state
+    new_state = _state_of(ss, bit_gen.state)
+    return ForceReading(new_state.output, new_state.saturated, True, False), new_state

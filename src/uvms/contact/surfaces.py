@@ -6,6 +6,8 @@ All points and directions are in the world frame w, in metres.
 
 Every query takes one point ``x_w`` of shape (3,) or a stack of points of shape (N, 3); the
 result has the matching leading shape (a float for one point, (N,) or (N, 3) for a stack).
+The geometry is the kernel :func:`uvms.kernels.contact.surface_point`, which the contact model
+of the simulator and the runtime uses too.
 """
 
 from __future__ import annotations
@@ -16,6 +18,9 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from uvms import _validate
+from uvms.kernels import contact as kernel
+
+_NO_FALLBACK = (0.0, 0.0, 0.0)
 
 __all__ = ["Surface", "Plane", "Cylinder"]
 
@@ -44,6 +49,18 @@ def _points(x_w: object) -> np.ndarray:
     return _validate.vector("x_w", x_w, 3)
 
 
+def _query(kind: int, point, normal, radius: float, fallback, x_w: object):
+    """(d, closest, n) of :func:`uvms.kernels.contact.surface_point` at one point (3,) or at
+    each of a stack (N, 3): shapes () / (N,), (3,) / (N, 3), (3,) / (N, 3)."""
+    x = _points(x_w)
+    args = (kind, tuple(point), tuple(normal), float(radius), tuple(fallback))
+    rows = [kernel.surface_point(*args, tuple(float(v) for v in xi)) for xi in x.reshape(-1, 3)]
+    d = np.array([r[0] for r in rows])
+    closest = np.array([r[1] for r in rows]).reshape(x.shape)
+    n = np.array([r[2] for r in rows]).reshape(x.shape)
+    return (float(d[0]) if x.ndim == 1 else d), closest, n
+
+
 @dataclass(frozen=True, eq=False)
 class Plane:
     """The plane through ``point`` with outward unit ``normal`` (world frame w).
@@ -68,20 +85,18 @@ class Plane:
 
         x_w: (3,) or (N, 3) points in w (m). Returns a float, or (N,).
         """
-        x = _points(x_w)
-        d = (x - self.point) @ self.normal_w
-        return float(d) if x.ndim == 1 else d
+        return self._query(x_w)[0]
 
     def closest_point(self, x_w: object) -> np.ndarray:
         """Orthogonal projection of ``x_w`` onto the plane, (3,) or (N, 3) in w (m)."""
-        x = _points(x_w)
-        d = (x - self.point) @ self.normal_w
-        return x - np.multiply.outer(d, self.normal_w)
+        return self._query(x_w)[1]
 
     def normal(self, x_w: object) -> np.ndarray:
         """The plane's unit outward normal (the same everywhere), (3,) or (N, 3) in w."""
-        x = _points(x_w)
-        return np.broadcast_to(self.normal_w, x.shape).copy()
+        return self._query(x_w)[2]
+
+    def _query(self, x_w: object):
+        return _query(kernel.PLANE, self.point, self.normal_w, 0.0, _NO_FALLBACK, x_w)
 
 
 @dataclass(frozen=True, eq=False)
@@ -115,40 +130,24 @@ class Cylinder:
         object.__setattr__(self, "radius", _validate.positive("radius", self.radius))
         object.__setattr__(self, "fallback_normal", fallback)
 
-    def _radial(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Foot of ``x`` on the axis, unit radial direction and radial distance (m)."""
-        d = x - self.point
-        foot = self.point + np.multiply.outer(d @ self.axis, self.axis)
-        r = x - foot
-        rho = np.linalg.norm(r, axis=-1)
-        on_axis = rho <= 1e-12 * self.radius
-        safe = np.where(on_axis, 1.0, rho)
-        u = np.where(
-            np.expand_dims(on_axis, -1), self.fallback_normal, r / np.expand_dims(safe, -1)
-        )
-        return foot, u, rho
-
     def signed_distance(self, x_w: object) -> float | np.ndarray:
         """Radial distance from the axis minus the radius (m): > 0 outside, < 0 inside.
 
         x_w: (3,) or (N, 3) points in w (m). Returns a float, or (N,).
         """
-        x = _points(x_w)
-        _, _, rho = self._radial(x)
-        d = rho - self.radius
-        return float(d) if x.ndim == 1 else d
+        return self._query(x_w)[0]
 
     def closest_point(self, x_w: object) -> np.ndarray:
         """Radial projection of ``x_w`` onto the cylinder's surface, (3,) or (N, 3) in w (m)."""
-        x = _points(x_w)
-        foot, u, _ = self._radial(x)
-        return foot + self.radius * u
+        return self._query(x_w)[1]
 
     def normal(self, x_w: object) -> np.ndarray:
         """Unit outward (radial) normal at the surface point nearest ``x_w``, (3,) or (N, 3).
 
         On the axis this is ``fallback_normal`` (see the class docstring).
         """
-        x = _points(x_w)
-        _, u, _ = self._radial(x)
-        return u
+        return self._query(x_w)[2]
+
+    def _query(self, x_w: object):
+        args = (self.point, self.axis, self.radius, self.fallback_normal)
+        return _query(kernel.CYLINDER, *args, x_w)

@@ -6,6 +6,10 @@ by ``delta`` produces the force ``K delta`` along the surface's outward normal, 
 appears across the tool axis when the tool is not normal to the surface (case 7.2); the
 deformed tip, the reported tool position, lies on the surface. Friction is not modelled, as in
 the thesis.
+
+The model is written once, in the kernel :func:`uvms.kernels.contact.contact`; :func:`contact`
+here is its wrapper for NumPy callers, for the surfaces the kernel has (:class:`Plane`,
+:class:`Cylinder`).
 """
 
 from __future__ import annotations
@@ -15,7 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from uvms import _validate
-from uvms.contact.surfaces import Surface
+from uvms.contact.surfaces import Cylinder, Plane, Surface
+from uvms.kernels import contact as contact_kernels
 
 __all__ = ["CompliantTip", "Contact", "contact"]
 
@@ -56,26 +61,32 @@ class Contact:
 def contact(tip: CompliantTip, surface: Surface, x_rigid_w: np.ndarray) -> Contact:
     """Spring force and deformed tip for the rigid tool point ``x_rigid_w`` (appendix D.3).
 
-    tip: the spring. surface: a :class:`~uvms.contact.surfaces.Surface` (world frame).
+    tip: the spring. surface: a :class:`~uvms.contact.surfaces.Plane` or
+    :class:`~uvms.contact.surfaces.Cylinder` (world frame; ValueError for another surface).
     x_rigid_w: (3,) undeformed tool point, ``T_we`` of Eq. (2.14) with ``T_pe`` of Eq. (D.8),
     in w (m). The force ``K delta n`` is continuous in ``x_rigid_w`` (zero at delta = 0).
     Returns a :class:`Contact`: penetration (m), force on the tool (N), deformed tip (m) and
     normal, all in w.
     """
     x = _validate.vector("x_rigid_w", x_rigid_w, 3)
-    d = surface.signed_distance(x)
-    if d < 0.0:
-        delta = -float(d)
-        n = np.array(surface.normal(x), dtype=float)
-        x_tip = np.array(surface.closest_point(x), dtype=float)
-        force = tip.stiffness * delta * n
-        in_contact = True
+    z3 = (0.0, 0.0, 0.0)
+    if isinstance(surface, Plane):
+        geometry = (contact_kernels.PLANE, _t3(surface.point), _t3(surface.normal_w), 0.0, z3)
+    elif isinstance(surface, Cylinder):
+        geometry = (contact_kernels.CYLINDER, _t3(surface.point), _t3(surface.axis),
+                    float(surface.radius), _t3(surface.fallback_normal))  # fmt: skip
     else:
-        delta = 0.0
-        n = np.zeros(3)
-        x_tip = x.copy()
-        force = np.zeros(3)
-        in_contact = False
+        raise ValueError(f"surface: expected a Plane or a Cylinder, got {type(surface).__name__}")
+    delta, x_tip, force = contact_kernels.contact(*geometry, float(tip.stiffness), _t3(x))
+    x_tip, force = np.array(x_tip), np.array(force)
+    in_contact = delta > 0.0
+    n = force / (tip.stiffness * delta) if in_contact else np.zeros(3)  # K delta n / (K delta)
     for a in (n, x_tip, force):
         a.setflags(write=False)
-    return Contact(delta=delta, force_w=force, x_tip_w=x_tip, normal_w=n, in_contact=in_contact)
+    return Contact(delta=float(delta), force_w=force, x_tip_w=x_tip, normal_w=n,
+                   in_contact=bool(in_contact))  # fmt: skip
+
+
+def _t3(v) -> tuple[float, float, float]:
+    a = np.asarray(v, dtype=float).reshape(3)
+    return (float(a[0]), float(a[1]), float(a[2]))

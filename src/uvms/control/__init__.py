@@ -1,4 +1,8 @@
-"""Controllers: the PID (6.6), the arm's kinematic laws, the vehicle's reference and PID."""
+"""Controllers: the PID (6.6), the arm's kinematic laws, the vehicle's reference and PID.
+
+Thin wrappers over the kernels of :mod:`uvms.kernels` (where each law is written once), with
+explicit state: ``state = ctl.init_state()``, ``state, out = ctl.step(state, inputs)``.
+"""
 
 from uvms.control.arm import ArmController, ArmInputs, ArmOutput
 from uvms.control.pid import Pid, PidGains

@@ -1,14 +1,15 @@
-"""The PID of the thesis, u = Kp [e + Kd e_dot + Ki int(e) dt] (Eq. 6.6), per axis.
+"""The PID of the thesis, u = Kp [e + Kd e_dot + Ki int(e) dt] (Eq. 6.6), per axis, for
+NumPy callers: gains checked here, the law in :func:`uvms.kernels.pid.pid_step`.
 
 Kd and Ki sit inside the bracket, so the integral rate of an axis is ``Kp Ki`` and its
 derivative gain ``Kp Kd``; a zero gain switches that part off, and Kp = 0 switches the axis off
 (6.4.4). The controller is discrete, stepped at its own fixed period: the integral is a
 forward-Euler sum and the derivative a backward difference of e (zero on the first step after
-a reset, so a step in the reference gives no derivative kick).
+a reset, so a step in the reference gives no derivative kick). Anti-windup by conditional
+integration (clamping), with optional output limits (+-inf by default): see the kernel.
 
-Anti-windup by conditional integration (clamping): when the output of an axis is at a limit and
-the error would drive it further out, the integral of that axis is not advanced. The limits
-are optional (+-inf by default).
+State is explicit: :meth:`Pid.init_state` creates it, :meth:`Pid.step` takes it and returns
+a new one with the output, ``state, u = pid.step(state, e)``.
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from uvms import _validate
+from uvms.kernels import pid as _kernels
+from uvms.kernels import records
 
 __all__ = ["PidGains", "Pid"]
 
@@ -84,45 +87,63 @@ def _number_array(name: str, value: object) -> np.ndarray:
 
 
 class Pid:
-    """Discrete PID of (6.6) with explicit state; ``step(e)`` once per period ``dt``.
+    """Discrete PID of (6.6) for ``gains.n`` axes, stepped once per period ``dt`` (s).
 
-    State: ``integral`` (n,), integral of e (unit of e times s); ``e_prev`` (n,) or None.
-    ``saturated`` (n,) bool: the axes whose unclipped output exceeded the limit at the last
-    step (with the integral then frozen, the output may sit just inside the limit).
+    The kernel works on three axes at a time: the axes are taken in groups of three (the last
+    group padded with switched-off axes, Kp = 0), each group a
+    :class:`uvms.kernels.pid.PidState` record. The state is the record array of the groups
+    (``(ceil(n / 3),)``): read it with :meth:`integral`, :meth:`saturated`.
     """
 
     def __init__(self, gains: PidGains, dt: float) -> None:
         self.gains = gains
         self.dt = _validate.positive("dt", dt)
-        self.reset()
+        n = gains.n
+        self.groups = -(-n // 3)
+        pad = 3 * self.groups - n
 
-    def reset(self, integral: np.ndarray | None = None) -> None:
-        """Zero the integral (or set it to ``integral``) and forget the previous error."""
-        n = self.gains.n
-        self.integral = (
-            np.zeros(n) if integral is None else _validate.vector("integral", integral, n)
-        )
-        self.integral = np.array(self.integral)
-        self.e_prev: np.ndarray | None = None
-        self.saturated = np.zeros(n, dtype=bool)
+        def padded(v: np.ndarray, fill: float) -> np.ndarray:
+            out = np.concatenate((np.asarray(v, dtype=float), np.full(pad, fill)))
+            out.setflags(write=False)
+            return out
 
-    def step(self, e: np.ndarray) -> np.ndarray:
-        """Output u (n,) for the error e (n,) of this period (Eq. 6.6)."""
+        self._kp, self._ki = padded(gains.kp, 0.0), padded(gains.ki, 0.0)
+        self._kd, self._u_max = padded(gains.kd, 0.0), padded(gains.u_max, np.inf)
+        self._dtype = records.dtype_of(_kernels.PidState())
+
+    def init_state(self, integral: np.ndarray | None = None) -> np.recarray:
+        """A reset state: zero integral (or ``integral`` (n,), unit of e times s), no
+        previous error (the first step has no derivative)."""
+        st = np.rec.array(np.zeros(self.groups, self._dtype))
+        if integral is not None:
+            v = _validate.vector("integral", integral, self.gains.n)
+            for i, v_i in enumerate(v):  # a field of a record array is strided: no reshape
+                st[i // 3].integral[i % 3] = v_i
+        return st
+
+    def step(self, state: np.recarray, e: np.ndarray) -> tuple[np.recarray, np.ndarray]:
+        """``(new_state, u)``: the output u (n,) for the error e (n,) of this period (6.6).
+        ``state`` is not changed."""
         g = self.gains
         e = np.asarray(e, dtype=float)
         if e.shape != (g.n,):
             raise ValueError(f"e: expected shape ({g.n},), got {e.shape}")
-        e_dot = np.zeros(g.n) if self.e_prev is None else (e - self.e_prev) / self.dt
-        integral = self.integral + e * self.dt
-        u_raw = g.kp * (e + g.kd * e_dot + g.ki * integral)
-        u = np.clip(u_raw, -g.u_max, g.u_max)
-        sat = u != u_raw
-        # clamping: do not integrate on an axis whose output is clipped and whose error pushes
-        # it further into the limit
-        winding = sat & (np.sign(g.kp * e) == np.sign(u_raw))
-        self.integral = np.where(winding, self.integral, integral)
-        if np.any(winding):
-            u = np.clip(g.kp * (e + g.kd * e_dot + g.ki * self.integral), -g.u_max, g.u_max)
-        self.saturated = sat
-        self.e_prev = e.copy()
-        return u
+        new = state.copy()
+        ep = np.zeros(3 * self.groups)
+        ep[: g.n] = e
+        u = np.empty(3 * self.groups)
+        for i in range(self.groups):
+            sl = slice(3 * i, 3 * i + 3)
+            u[sl] = _kernels.pid_step(
+                new[i], self._kp[sl], self._ki[sl], self._kd[sl], self._u_max[sl],
+                (ep[3 * i], ep[3 * i + 1], ep[3 * i + 2]), self.dt,
+            )  # fmt: skip
+        return new, u[: g.n]
+
+    def integral(self, state: np.recarray) -> np.ndarray:
+        """The integral of e (n,) held in ``state`` (unit of e times s), a copy."""
+        return state.integral.reshape(-1)[: self.gains.n].copy()
+
+    def saturated(self, state: np.recarray) -> np.ndarray:
+        """(n,) bool: the axes whose unclipped output exceeded the limit at the last step."""
+        return state.saturated.reshape(-1)[: self.gains.n] != 0.0

@@ -15,21 +15,28 @@ __all__ = ["drop_stale_cache", "kernels_cached"]
 # modules outside this package whose constants the kernels freeze when they compile: the log's
 # column order, the fault codes, the schema's declared choices (the kernels' option codes)
 _FROZEN = ("signals.py", "faults.py", "scenarios/schema.py")
+# modules outside this package with compiled entry points (they compile the kernels into
+# themselves, so their caches go stale with the kernels')
+_ENTRIES = ("control/ticks.py", "sim/plant.py")
 
 
 def drop_stale_cache(package_dir: Path, also: tuple[Path, ...] = ()) -> None:
-    """Delete numba's cached kernels in ``package_dir/__pycache__`` if any source changed:
-    the package's own ``*.py`` or the files ``also`` (whose constants the kernels freeze)."""
+    """Delete numba's cached kernels if any source changed: the package's own ``*.py`` or
+    the files ``also`` (whose constants the kernels freeze, or which compile kernels into
+    entry points of their own). The caches are ``package_dir/__pycache__`` and the
+    ``__pycache__`` beside each file of ``also``; the stamp is in the first."""
     digest = hashlib.sha256()
     for source in [*sorted(package_dir.glob("*.py")), *also]:
         digest.update(source.name.encode() + b"\0" + source.read_bytes())
     cache = package_dir / "__pycache__"
     stamp = cache / "uvms-sources.sha256"
+    caches = {cache, *(source.parent / "__pycache__" for source in also)}
     try:
         if stamp.is_file() and stamp.read_text() == digest.hexdigest():
             return
-        for cached in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
-            cached.unlink(missing_ok=True)
+        for folder in caches:
+            for cached in [*folder.glob("*.nbi"), *folder.glob("*.nbc")]:
+                cached.unlink(missing_ok=True)
         cache.mkdir(exist_ok=True)
         stamp.write_text(digest.hexdigest())
     except OSError:  # a read-only install: numba then caches in its user directory
@@ -42,5 +49,5 @@ def kernels_cached() -> bool:
 
 
 drop_stale_cache(
-    Path(__file__).parent, tuple(Path(__file__).parent.parent / f for f in _FROZEN)
+    Path(__file__).parent, tuple(Path(__file__).parent.parent / f for f in _FROZEN + _ENTRIES)
 )

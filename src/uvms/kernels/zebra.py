@@ -80,7 +80,7 @@ def jacobian_wrist(q, L1, L2):
 
 
 @kernel
-def _is_rotation(R):
+def is_rotation(R):
     G = mtm(R, R)
     for i in range(9):
         ident = 1.0 if i % 4 == 0 else 0.0
@@ -102,7 +102,7 @@ def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
     wrist joints; lo, hi the wrist limits. ok is False where the Python function raises (no
     solution within the limits, or R_bp not a rotation).
     """
-    if not _is_rotation(R_bp):
+    if not is_rotation(R_bp):
         return False, 0.0, 0.0, 0.0
     Qt = (0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0)  # Q^T of zebra_zero._Q
     Rz_pi_t = (-1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0)

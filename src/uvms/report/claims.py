@@ -4,6 +4,14 @@ Each :class:`Claim` names its case (a built-in scenario), what the thesis says, 
 must meet (``tolerance``, with its numbers) and an evaluator that measures the run. The rule's
 numbers are written once, in the factory that builds the claim, and appear in the report.
 :func:`evaluate_claims` measures every claim whose cases were run; the others are "not run".
+Each measurement states its margin: how far inside each condition of its rule the run is.
+
+Every claim can fail when the controller is wrong. Where the thesis's words hold by
+construction (its plotted tool point is the deformed tip, on the surface whenever it touches),
+the claim measures the rigid tool point that the joints place instead: C2 its depth against
+f_d/K, C3 that depth throughout the motion, C8 the force error's decay against (5.10c) with the
+tip's stiffness, C14 the posture against the one the press needs (docs/errata.md, "Statements of
+chapter 7 that hold by construction").
 
 Signals are those of :data:`uvms.sim.result.SIGNALS` (SI units, radians, the thesis's force
 sign: compression negative, so a 10 N push on the surface reads force_z = -10 N).
@@ -17,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from uvms.arms import Arm, from_urdf, zebra_zero
 from uvms.contact import Cylinder, Plane
 from uvms.scenarios.schema import Q_STAR_DEG
 from uvms.sim.result import Result
@@ -30,15 +39,20 @@ NOT_RUN = "not run"
 class Measured:
     """What a run shows for one claim.
 
-    value_text: the measurement for the report, with units. value: its main number (units in
-    value_text; nan when not run). tolerance_text: the pass rule. passed: True / False, or None
-    when the claim's cases were not run.
+    value_text: the measurement for the report, with units, ending with its margin. value: its
+    main number (units in value_text; nan when not run). tolerance_text: the pass rule. passed:
+    True / False, or None when the claim's cases were not run. margin: how far inside its
+    tolerance the run is, as a fraction of the tolerance (1 = at the ideal value, 0 = on the
+    edge, negative = outside), the smallest over the rule's conditions; nan when not measured.
+    margin_text: each condition's margin in its own unit ("0.499 N, 1.94 s").
     """
 
     value_text: str
     value: float
     tolerance_text: str
     passed: bool | None
+    margin: float = math.nan
+    margin_text: str = ""
 
     @property
     def status(self) -> str:
@@ -132,8 +146,52 @@ def _push_row(r: Result) -> int | None:
     return int(np.flatnonzero(push >= 0.9 * peak)[-1])
 
 
-def _measured(tol: str, text: str, value: float, passed: bool) -> Measured:
-    return Measured(text, float(value), tol, bool(passed))
+@dataclass(frozen=True)
+class _Margin:
+    """One condition's margin: ``amount`` (in ``unit``) inside its bound, negative outside;
+    ``scale`` (same unit, > 0) the size of the tolerance the fraction is taken of; ``label``
+    names the condition when a rule has several."""
+
+    amount: float
+    unit: str
+    scale: float
+    label: str = ""
+
+    def labelled(self, label: str) -> _Margin:
+        return _Margin(self.amount, self.unit, self.scale, label)
+
+    @property
+    def text(self) -> str:
+        head = f"{self.label} " if self.label else ""
+        return f"{head}{self.amount:.3g} {self.unit}".rstrip()
+
+
+def _within(value: float, target: float, tol: float, unit: str) -> _Margin:
+    """Margin of the rule |value - target| <= tol."""
+    return _Margin(tol - abs(value - target), unit, tol)
+
+
+def _below(value: float, bound: float, unit: str) -> _Margin:
+    """Margin of the rule value < bound (bound > 0)."""
+    return _Margin(bound - value, unit, bound)
+
+
+def _above(value: float, bound: float, unit: str, scale: float | None = None) -> _Margin:
+    """Margin of the rule value > bound; scale defaults to |bound|."""
+    return _Margin(value - bound, unit, abs(bound) if scale is None else scale)
+
+
+def _measured(
+    tol: str, text: str, value: float, passed: bool, margins: Sequence[_Margin] = ()
+) -> Measured:
+    """A measurement whose value_text ends with the margin of each condition of its rule."""
+    amounts = [m for m in margins if math.isfinite(m.amount)]
+    margin_text = ", ".join(m.text for m in amounts)
+    fractions = [m.amount / m.scale for m in margins if m.scale > 0.0]
+    margin = min(fractions) if fractions and all(map(math.isfinite, fractions)) else math.nan
+    if margins:
+        text = f"{text}; margin {margin_text}" if margin_text else f"{text}; margin: none"
+    return Measured(text, float(value), tol, bool(passed), float(margin), margin_text)
 
 
 # --- claim factories: each writes its numbers once ---------------------------------------------
@@ -148,44 +206,155 @@ def _force_settles(
     def evaluate(results: Mapping[str, Result]) -> Measured:
         r = results[case]
         f = _mean(-r["force_z"][_last(r, window_s)])
-        return _measured(tol, f"{f:.3f} N", f, abs(f - target) <= tol_n)
+        margins = [_within(f, target, tol_n, "N")]
+        return _measured(tol, f"{f:.3f} N", f, abs(f - target) <= tol_n, margins)
 
     text = "The contact force settles at the desired 10 N."
     return Claim(cid, case, text, f"10 N ({fig})", tol, evaluate)
 
 
-def _x_error_settles(cid: str, case: str, target_mm: float, thesis: str) -> Claim:
-    window_s, tol_mm = 5.0, 1.0
+def _depth_error(r: Result) -> np.ndarray:
+    """f_d / K - penetration (n,) in m: how much less the rigid tool point is pressed in than
+    the force reference needs. f_d = |force_ref_z| (N), K = the run's tip_stiffness (N/m). As
+    the contact force is K x penetration (D.3), this is the true force error over K, free of the
+    sensor's noise: the thesis's e_f = f^d - f of (5.10c) is -K times it."""
+    return np.abs(r["force_ref_z"]) / r.scenario.tip_stiffness - r["penetration"]
+
+
+def _press_m(r: Result) -> float:
+    """f_d / K (m): the depth of the rigid tool point that gives the task's force."""
+    return r.scenario.task.force_n / r.scenario.tip_stiffness
+
+
+def _rigid_x_error(cid: str, case: str, thesis_mm: float, thesis: str) -> Claim:
+    window_s, tol_n = 5.0, 0.5
     tol = (
-        f"mean of ee_ref_x - ee_x over the last {window_s:g} s within {tol_mm:g} mm "
-        f"of {target_mm:g} mm"
+        f"mean over the last {window_s:g} s of the forward-kinematics tool point's error along "
+        f"the plane's inward normal, (ee_ref - ee_rigid) . (-n) (the x error for n = -x), within "
+        f"1000 x {tol_n:g} N / K mm (the force tolerance of C1 as a depth) of {thesis_mm:g} mm "
+        "- 1000 f_d/K (f_d = task.force_n, K = tip_stiffness)"
     )
-
-    def evaluate(results: Mapping[str, Result]) -> Measured:
-        r = results[case]
-        e = 1e3 * _mean((r["ee_ref_x"] - r["ee_x"])[_last(r, window_s)])
-        return _measured(tol, f"{e:.3f} mm", e, abs(e - target_mm) <= tol_mm)
-
-    text = "The x error settles at exactly w_x_e0 - x_plane: the plane stops the tool."
-    return Claim(cid, case, text, thesis, tol, evaluate)
-
-
-def _on_plane(cid: str, case: str) -> Claim:
-    tol_mm = 1.0
-    tol = f"max distance of ee from the plane < {tol_mm:g} mm, and penetration > 0 in every row"
 
     def evaluate(results: Mapping[str, Result]) -> Measured:
         r = results[case]
         s = r.scenario.surface
         if s.kind != "plane":
             return _measured(tol, f"surface is a {s.kind}, not a plane", math.nan, False)
-        d = 1e3 * _max(np.abs(Plane(s.point, s.normal).signed_distance(_tool_xyz(r))))
-        share = 100.0 * float(np.mean(r["penetration"] > 0.0))
-        text = f"max {d:.3f} mm from the plane; in contact in {share:.1f} % of rows"
-        return _measured(tol, text, d, d < tol_mm and share == 100.0)
+        inward = -Plane(s.point, s.normal).normal_w
+        err = (r.columns("ee_ref_x", "ee_ref_y", "ee_ref_z") - _tool_xyz(r, rigid=True)) @ inward
+        e = 1e3 * _mean(err[_last(r, window_s)])
+        press = 1e3 * _press_m(r)
+        target = thesis_mm - press
+        tol_mm = 1e3 * tol_n / r.scenario.tip_stiffness
+        text = (
+            f"rigid tool point's error {e:.3f} mm; the force needs {thesis_mm:g} - {press:.3f} "
+            f"= {target:.3f} mm (+-{tol_mm:.3f} mm)"
+        )
+        margins = [_within(e, target, tol_mm, "mm")]
+        return _measured(tol, text, e, abs(e - target) <= tol_mm, margins)
 
-    text = "The tool stays on the plane, in contact for the whole run."
+    text = (
+        "The force loop presses the tool's rigid point f_d/K into the plane: the deformed tip "
+        f"stops on it (the thesis's {thesis_mm:g} mm x error), the rigid point goes f_d/K further."
+    )
+    return Claim(cid, case, text, thesis, tol, evaluate)
+
+
+def _stays_pressed(cid: str, case: str) -> Claim:
+    band = 0.10
+    tol = (
+        "penetration > 0 in every row, and from the start of the motion (task.timing.t_start_s) "
+        f"to the end |f_d/K - penetration| < {band:.0%} of task.force_n / K in every row "
+        "(f_d = |force_ref_z|, K = tip_stiffness: the true force within 10 % of the task's)"
+    )
+
+    def evaluate(results: Mapping[str, Result]) -> Measured:
+        r = results[case]
+        need = 1e3 * _press_m(r)
+        if not need > 0.0:
+            return _measured(tol, "no force in this task", math.nan, False)
+        pen = 1e3 * r["penetration"]
+        dev = _max(1e3 * np.abs(_depth_error(r))[r.t >= r.scenario.task.timing.t_start_s])
+        lowest = float(np.min(pen))
+        share = 100.0 * float(np.mean(pen > 0.0))
+        text = (
+            f"in contact in {share:.1f} % of rows (least penetration {lowest:.3f} mm); depth "
+            f"within {dev:.3f} mm of the {need:.3f} mm the force needs"
+        )
+        margins = [
+            _above(lowest, 0.0, "mm", scale=need).labelled("contact"),
+            _below(dev, band * need, "mm").labelled("depth"),
+        ]
+        return _measured(tol, text, dev, share == 100.0 and dev < band * need, margins)
+
+    text = (
+        "The tool stays on the plane, in contact for the whole run, pressed as the force asks "
+        "(the rigid point f_d/K deep) throughout the motion."
+    )
     return Claim(cid, case, text, "on the plane throughout (figs 7.3, 7.6)", tol, evaluate)
+
+
+def _sampled_rate(rate: float, period_s: float) -> float:
+    """Decay rate (1/s) of e_dot = -rate e when e is sampled every period_s and the command held
+    between samples: e falls by 1 - rate T per tick, so -ln(1 - rate T) / T; inf when
+    rate T >= 1 (the sampled loop no longer decays monotonically)."""
+    x = rate * period_s
+    return -math.log1p(-x) / period_s if x < 1.0 else math.inf
+
+
+def _force_decay(cid: str, case: str, kp_f: float, table: str) -> Claim:
+    tol_rel, drop = 0.20, 0.1
+    tol = (
+        "decay rate of the force error (f_d/K - penetration: the true force error over K), the "
+        "least-squares slope of its log from the first row in contact with the force reference "
+        f"at task.force_n until it falls to {drop:g} of that row's value, within {tol_rel:.0%} "
+        f"of -ln(1 - K |Kp_f| T) / T (K |Kp_f| of (5.10c) sampled every arm tick T), Kp_f = "
+        f"{kp_f:g} ({table}), K = tip_stiffness, T = arm.period_s"
+    )
+
+    def evaluate(results: Mapping[str, Result]) -> Measured:
+        r = results[case]
+        f_d = r.scenario.task.force_n
+        if not f_d > 0.0:
+            return _measured(tol, "no force in this task", math.nan, False)
+        rate_c = r.scenario.tip_stiffness * abs(kp_f)
+        predicted = _sampled_rate(rate_c, r.scenario.arm.period_s)
+        e = _depth_error(r)
+        ready = (r["penetration"] > 0.0) & (np.abs(r["force_ref_z"]) >= f_d * (1.0 - 1e-9))
+        start = np.flatnonzero(ready)
+        if not start.size:
+            return _measured(tol, "never in contact with the force reference at f_d", 0.0, False)
+        i0 = int(start[0])
+        e0 = float(e[i0])
+        if not e0 > 0.0:
+            return _measured(tol, f"no force error to decay at t = {r.t[i0]:.3f} s", 0.0, False)
+        fallen = np.flatnonzero(e[i0:] <= drop * e0)
+        if not fallen.size:
+            text = f"the force error never fell from {1e3 * e0:.3f} mm to {drop:g} of it"
+            margins = [_within(0.0, predicted, tol_rel * predicted, "1/s")]
+            return _measured(tol, text, 0.0, False, margins)
+        i1 = i0 + int(fallen[0])
+        t, x = r.t[i0 : i1 + 1], e[i0 : i1 + 1]
+        keep = x > 0.0
+        rate = -float(np.polyfit(t[keep], np.log(x[keep]), 1)[0])
+        text = (
+            f"{rate:.3f} 1/s ({100.0 * (rate / predicted - 1.0):+.1f} % of the {predicted:.3f} "
+            f"1/s of K |Kp_f| = {rate_c:.3f} 1/s sampled): from {1e3 * e0:.3f} mm at t = "
+            f"{r.t[i0]:.3f} s to {drop:g} of it in {r.t[i1] - r.t[i0]:.3f} s"
+        )
+        margins = [_within(rate, predicted, tol_rel * predicted, "1/s")]
+        return _measured(tol, text, rate, abs(rate - predicted) <= tol_rel * predicted, margins)
+
+    text = (
+        "After the touch-down the force error decays at the rate of (5.10c) with the tip's "
+        f"stiffness, K |Kp_f|: the slower force gains of {table}."
+    )
+    thesis = (
+        "x error -20 mm = 0.6855 - 0.7055 at the deformed tip (fig. 7.10); slower force "
+        f"control: K |Kp_f| = 800 x {abs(kp_f):g} = {800 * abs(kp_f):g} 1/s by (5.10c), "
+        "docs/errata.md item 6"
+    )
+    return Claim(cid, case, text, thesis, tol, evaluate)
 
 
 def _vehicle_behind(cid: str, case: str) -> Claim:
@@ -202,7 +371,8 @@ def _vehicle_behind(cid: str, case: str) -> Claim:
             yaw
         )
         d = 1e3 * _mean(lag[_last(r, window_s)])
-        return _measured(tol, f"{d:.1f} mm behind its reference", d, d > min_mm)
+        text = f"{d:.1f} mm behind its reference"
+        return _measured(tol, text, d, d > min_mm, [_above(d, min_mm, "mm")])
 
     text = (
         "The reaction force pushes the vehicle away from its reference (backwards, "
@@ -229,7 +399,11 @@ def _follows_line(
         err = _tool_error(r, rigid) if rigid else np.abs(r["ee_ref_y"] - x[:, 1])
         e = _max(err)
         text = f"moved {1e3 * dy:.2f} mm along y; max error {1e3 * e:.2f} mm"
-        return _measured(tol, text, 1e3 * dy, abs(dy - dy_m) <= tol_m and e < tol_m)
+        margins = [
+            _within(1e3 * dy, 1e3 * dy_m, 1e3 * tol_m, "mm").labelled("distance"),
+            _below(1e3 * e, 1e3 * tol_m, "mm").labelled("error"),
+        ]
+        return _measured(tol, text, 1e3 * dy, abs(dy - dy_m) <= tol_m and e < tol_m, margins)
 
     if rigid:
         text = "The tool follows 100 mm along -y with errors of about 1 mm (forward kinematics)."
@@ -246,7 +420,8 @@ def _contact_time(cid: str, case: str) -> Claim:
         r = results[case]
         t = _first_time(r, r["penetration"] > 0.0)
         text = "no contact" if math.isinf(t) else f"first contact at t = {t:.3f} s"
-        return _measured(tol, text, t, lo <= t <= hi)
+        margin = _Margin(min(t - lo, hi - t), "s", (hi - lo) / 2.0)
+        return _measured(tol, text, t, lo <= t <= hi, [margin])
 
     text = "The tool starts 20 mm from the plane and touches it about 1 s later."
     return Claim(cid, case, text, "about 1 s (figs 7.8, 7.9)", tol, evaluate)
@@ -274,7 +449,9 @@ def _more_stretched(cid: str, case: str, other: str) -> Claim:
 
         diff = [deflection(a, k) - deflection(b, k) for k in joints]
         text = ", ".join(f"d|q{k} - q*| = {d:+.3f} deg" for k, d in zip(joints, diff, strict=True))
-        return _measured(tol, text, min(diff), all(d > 0.0 for d in diff))
+        # the rule is a sign: the margin is the smallest difference itself, as a fraction of 1 deg
+        margins = [_above(min(diff), 0.0, "deg", scale=1.0)]
+        return _measured(tol, text, min(diff), all(d > 0.0 for d in diff), margins)
 
     text = (
         f"The arm ends more stretched than in {other}: q2, q3 and q5 further from q* (the "
@@ -303,7 +480,7 @@ def _circle_tracking(cid: str, case: str) -> Claim:
         n = Cylinder(np.array(s.point), np.array(s.axis), s.radius).normal(x)
         tangential = e - np.sum(e * n, axis=1, keepdims=True) * n
         m = 1e3 * _max(np.linalg.norm(tangential, axis=1)[r.t > after_s])
-        return _measured(tol, f"max {m:.3f} mm", m, m < tol_mm)
+        return _measured(tol, f"max {m:.3f} mm", m, m < tol_mm, [_below(m, tol_mm, "mm")])
 
     text = "The tool follows the circle around the cylinder with good precision."
     return Claim(cid, case, text, "good tracking (fig. 7.15)", tol, evaluate)
@@ -322,7 +499,11 @@ def _force_quickly(cid: str, case: str) -> Claim:
         t0 = _first_time(r, r["penetration"] > 0.0)
         dt = _first_time(r, (-r["force_z"] >= reach_n) & (r.t >= t0)) - t0
         text = f"mean {f:.3f} N; {reach_n:g} N reached {dt:.3f} s after contact"
-        return _measured(tol, text, f, abs(f - 10.0) <= tol_n and dt < reach_s)
+        margins = [
+            _within(f, 10.0, tol_n, "N").labelled("mean"),
+            _below(dt, reach_s, "s").labelled("time"),
+        ]
+        return _measured(tol, text, f, abs(f - 10.0) <= tol_n and dt < reach_s, margins)
 
     text = "The force control acts quickly and the force settles at 10 N."
     return Claim(cid, case, text, "10 N, fast (fig. 7.16)", tol, evaluate)
@@ -342,7 +523,8 @@ def _force_on_px(cid: str, case: str) -> Claim:
         fx = r["force_x"][_motion(r)]
         avg = np.convolve(fx, np.ones(k) / k, mode="valid") if fx.size >= k else fx[:0]
         m = _max(np.abs(avg))
-        return _measured(tol, f"max |force_x| = {m:.3f} N", m, m > min_n)
+        text = f"max |force_x| = {m:.3f} N"
+        return _measured(tol, text, m, m > min_n, [_above(m, min_n, "N")])
 
     text = "A force component appears on p_x while the tool turns around the cylinder."
     return Claim(cid, case, text, "nonzero f_x (fig. 7.16)", tol, evaluate)
@@ -364,7 +546,8 @@ def _vehicle_recovers(cid: str, case: str) -> Claim:
             f"max {1e3 * e[i]:.1f} mm at t = {r.t[i]:.2f} s; at the end {1e3 * e[-1]:.1f} mm "
             f"({ratio:.2f} of the max)"
         )
-        return _measured(tol, text, ratio, bool(_motion(r)[i]) and ratio < ratio_max)
+        margins = [_below(ratio, ratio_max, "")]
+        return _measured(tol, text, ratio, bool(_motion(r)[i]) and ratio < ratio_max, margins)
 
     text = (
         "The reaction pushes the vehicle off its path (about t = 7 s) and the integral action "
@@ -375,21 +558,71 @@ def _vehicle_recovers(cid: str, case: str) -> Claim:
     )
 
 
+def _arm_of(r: Result) -> Arm:
+    """The run's arm: the Zebra-Zero in closed form, or the scenario's URDF chain."""
+    spec = r.scenario.arm
+    if getattr(spec, "urdf", None) is None:
+        return zebra_zero()
+    return from_urdf(spec.urdf, spec.base_link, spec.tip_link, spec.wrist_link)
+
+
+def _pressed_posture(arm: Arm, q_star: np.ndarray, depth_m: float) -> np.ndarray:
+    """(6,) rad: q_star moved so the tool point goes ``depth_m`` (m) along its own axis z_e,
+    orientation kept (Newton on the tool's pose with the geometric Jacobian of frame b).
+    All nan when it does not converge to 1e-10 m and 1e-10 rad in 50 steps."""
+    T0 = arm.fk(q_star)
+    target, R0 = T0[:3, 3] + depth_m * T0[:3, 2], T0[:3, :3]
+    q = np.array(q_star, dtype=float)
+    for _ in range(50):
+        T = arm.fk(q)
+        D = R0 @ T[:3, :3].T  # remaining rotation, in b
+        err = np.concatenate([target - T[:3, 3], 0.5 * np.array([D[2, 1] - D[1, 2],
+                              D[0, 2] - D[2, 0], D[1, 0] - D[0, 1]])])  # fmt: skip
+        if np.max(np.abs(err)) < 1e-10:
+            return q
+        q = q + np.linalg.lstsq(arm.jacobian(q, point="tool"), err, rcond=None)[0]
+    return np.full(q.shape, math.nan)
+
+
 def _back_at_q_star(cid: str, case: str) -> Claim:
     tol_deg = 5.0
     tol = (
-        f"max |q - q*| over q1..q3 in the last row < {tol_deg:g} deg (q* from the run's "
-        "meta q_star_deg, else (6.4); differences wrapped to +-180 deg)"
+        f"max over q1..q3 of |q - q_f| in the last row < {tol_deg:g} deg, q_f the posture the "
+        "task needs with the vehicle at its reference: q* (the run's meta q_star_deg, else "
+        "(6.4)) with the tool point moved f_d/K along its axis (f_d = task.force_n, K = "
+        "tip_stiffness), orientation kept; differences wrapped to +-180 deg"
     )
 
     def evaluate(results: Mapping[str, Result]) -> Measured:
         r = results[case]
         q_star = _q_star_deg(r)
-        d = np.abs(_wrap_deg(_q_deg(r, len(r.t) - 1) - q_star))[:3]
-        text = ", ".join(f"|dq{k}| = {v:.2f} deg" for k, v in enumerate(d, start=1))
-        return _measured(tol, text, float(d.max()), float(d.max()) < tol_deg)
+        try:
+            arm = _arm_of(r)
+        except ValueError as exc:
+            return _measured(tol, f"no arm kinematics for this run: {exc}", math.nan, False)
+        q_f = np.degrees(_pressed_posture(arm, np.radians(q_star), _press_m(r)))
+        if not np.all(np.isfinite(q_f)):
+            return _measured(tol, "no posture reaches the press", math.nan, False)
+        q = _q_deg(r, len(r.t) - 1)
+        d = np.abs(_wrap_deg(q - q_f))[:3]
+        raw = np.abs(_wrap_deg(q - q_star))[:3]
+        press = np.abs(_wrap_deg(q_f - q_star))[:3]
 
-    text = "At the end the arm is back near its preferred posture q*."
+        def deg3(v: np.ndarray) -> str:
+            return "(" + ", ".join(f"{x:.2f}" for x in v) + ") deg"
+
+        text = (
+            f"|q - q_f| = {deg3(d)} for q1..q3; |q - q*| = {deg3(raw)}, of which the press "
+            f"of {1e3 * _press_m(r):.2f} mm needs {deg3(press)}"
+        )
+        m = float(d.max())
+        return _measured(tol, text, m, m < tol_deg, [_below(m, tol_deg, "deg")])
+
+    text = (
+        "At the end the vehicle is back where the arm does its task at q*: the arm differs from "
+        "q* only by the deflection the press needs ('consiga ficar na posição de máxima "
+        "manipulabilidade', 7.2)."
+    )
     return Claim(cid, case, text, "back near q* (fig. 7.21)", tol, evaluate)
 
 
@@ -406,7 +639,7 @@ def _regulation_error(cid: str, case: str) -> Claim:
         if not pushing.any():
             return _measured(tol, "no push in this run", math.nan, False)
         e = 1e3 * _max(_tool_error(r, rigid=True)[pushing])
-        return _measured(tol, f"max {e:.3f} mm", e, e < tol_mm)
+        return _measured(tol, f"max {e:.3f} mm", e, e < tol_mm, [_below(e, tol_mm, "mm")])
 
     text = "The tool holds its position with errors of about 1 mm while it is pushed."
     return Claim(cid, case, text, "about 1 mm (fig. 8.2)", tol, evaluate)
@@ -422,7 +655,7 @@ def _vehicle_moves_a_lot(cid: str, case: str) -> Claim:
         err = _max(_tool_error(r, rigid=True))
         ratio = moved / err if err > 0.0 else math.inf
         text = f"vehicle moved {1e3 * moved:.1f} mm, tool error {1e3 * err:.2f} mm ({ratio:.0f}x)"
-        return _measured(tol, text, ratio, ratio > factor)
+        return _measured(tol, text, ratio, ratio > factor, [_above(ratio, factor, "x")])
 
     text = "The tool hardly moves while the vehicle reacts considerably to the push."
     return Claim(cid, case, text, "vehicle moves a lot (figs 8.4, 8.5)", tol, evaluate)
@@ -448,7 +681,7 @@ def _faces_force(cid: str, case: str, figs: str) -> Claim:
             f"heading {yaw:.1f} deg (turned {yaw - math.degrees(r['veh_yaw'][0]):+.1f} deg) at "
             f"t = {r.t[i]:.2f} s; facing the push needs {target:.1f} deg"
         )
-        return _measured(tol, text, off, abs(off) <= tol_deg)
+        return _measured(tol, text, off, abs(off) <= tol_deg, [_within(off, 0.0, tol_deg, "deg")])
 
     text = "The vehicle turns to face the force (force alignment, 4.51-4.57)."
     return Claim(cid, case, text, f"aligns with the force ({figs})", tol, evaluate)
@@ -467,10 +700,16 @@ def _q1_compensates(cid: str, case: str) -> Claim:
         dyaw = math.degrees(r["veh_yaw"][i] - r["veh_yaw"][0])
         s = float(_wrap_deg(dq1 + dyaw))
         text = f"q1 turned {dq1:+.2f} deg, heading {dyaw:+.2f} deg: sum {s:+.2f} deg"
-        return _measured(tol, text, s, abs(s) < tol_deg)
+        return _measured(tol, text, s, abs(s) < tol_deg, [_within(s, 0.0, tol_deg, "deg")])
 
     text = "Joint q1 compensates the vehicle's turn, so the tool keeps its place."
     return Claim(cid, case, text, "q1 mirrors the heading (figs 8.4, 8.6)", tol, evaluate)
+
+
+_C2_THESIS = (
+    "x error 10 mm = 0.6855 - 0.6755 at the deformed tip (fig. 7.3); the rigid point "
+    "10 - 12.5 = -2.5 mm for 10 N at K = 800 N/m"
+)
 
 
 def thesis_claims() -> tuple[Claim, ...]:
@@ -478,13 +717,13 @@ def thesis_claims() -> tuple[Claim, ...]:
     lc, la, ci, re, tr = "line-contact", "line-approach", "circle", "regulation", "tracking"
     return (
         _force_settles("C1", lc, "fig. 7.2"),
-        _x_error_settles("C2", lc, 10.0, "10 mm = 0.6855 - 0.6755 (fig. 7.3)"),
-        _on_plane("C3", lc),
+        _rigid_x_error("C2", lc, 10.0, _C2_THESIS),
+        _stays_pressed("C3", lc),
         _vehicle_behind("C4", lc),
         _follows_line("C5", lc, -0.5, 0.005, "500 mm along -y (fig. 7.1)"),
         _contact_time("C6", la),
         _force_settles("C7", la, "fig. 7.9"),
-        _x_error_settles("C8", la, -20.0, "-20 mm = 0.6855 - 0.7055 (fig. 7.10)"),
+        _force_decay("C8", la, -0.005, "table 7.2"),
         _more_stretched("C9", la, lc),
         _circle_tracking("C10", ci),
         _force_quickly("C11", ci),

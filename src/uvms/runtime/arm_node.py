@@ -1,14 +1,20 @@
-"""The arm node: :class:`uvms.control.arm.ArmController` every arm period (7 ms), on the
-plant's state, sending joint velocity commands.
+"""The arm node: the arm law every arm period (7 ms), on the plant's state, sending joint
+velocity commands. It runs the kernels the simulator runs (:func:`uvms.kernels.arm.arm_step`
+through :mod:`uvms.control.ticks`, one compiled call each for the reference, the kinematics
+and the law), on the same parameter record, with its state held by the node.
 
 Force samples are checked first (:func:`uvms.runtime.watchdog.check_force`): a sample that is
 not finite, at the sensor's limit, or older than ``force_stale_periods`` periods (relative to
 the joint state) raises FORCE_NAN, FORCE_SATURATED or FORCE_STALE and switches to a second
-ArmController whose selection is all-position (``dataclasses.replace`` on the ArmSpec): the
-force axes then hold the tool point where it was when the fault came (gains of the position
-axes), the other axes keep following the task. The position integrators are carried over both
-ways (bumpless). After ``force_recover_periods`` good samples in a row the faults clear and
-force control resumes.
+law whose selection is all-position (``dataclasses.replace`` on the ArmSpec, its own state):
+the force axes then hold the tool point where it was when the fault came (gains of the
+position axes), the other axes keep following the task. The position integrators are carried
+over both ways (bumpless). After ``force_recover_periods`` good samples in a row the faults
+clear and force control resumes.
+
+A fault of the law (:class:`uvms.faults.Fault`, latched: u is zero) is raised as
+``ARM_<NAME>`` (e.g. ARM_FORCE_LIMIT, ARM_COND_STOP) with the text of
+:func:`uvms.faults.message`.
 """
 
 from __future__ import annotations
@@ -18,14 +24,16 @@ from dataclasses import replace
 
 import numpy as np
 
-from uvms.control.arm import ArmInputs
-from uvms.frames import pose_in_world
+from uvms.control import ticks
+from uvms.faults import Fault, message
+from uvms.kernels import records
+from uvms.kernels.arm import init_arm_state
+from uvms.kernels.kinematics import Kinematics
 from uvms.runtime.controller_node import ControllerNode
 from uvms.runtime.messages import JointVelocityCommand
 from uvms.runtime.recorder import RowWriter
 from uvms.runtime.watchdog import check_force
 from uvms.scenarios.schema import Gains
-from uvms.tasks import force_reference
 
 __all__ = ["ArmNode", "ARM_COLUMNS", "hold_spec"]
 
@@ -58,10 +66,19 @@ class ArmNode(ControllerNode):
     def __init__(self, cfg, setup, transport, clock=None, out_dir=None) -> None:
         super().__init__(cfg, setup, transport, clock, out_dir)
         s = setup.scenario
-        self.ctl = setup.arm_controller()
-        self.hold_ctl = setup.arm_controller(hold_spec(s.arm))
-        self.ctl.reset()
-        self.hold_ctl.reset()
+        n = setup.arm.n
+        self.p = ticks.one(setup.params.p)  # the run's parameters, as the simulator's
+        self.hold_p = self.p.copy()
+        self.hold_p[0]["arm"] = records.record(hold_spec(s.arm))
+        self.st = ticks.one(init_arm_state(n))  # the law's state (force control)
+        self.hold_st = ticks.one(init_arm_state(n))  # the all-position law's state
+        self.kin = ticks.one(records.record(Kinematics()))  # this tick's kinematics
+        self.ref = np.zeros(ticks.REF_SIZE)
+        self.res = np.zeros(ticks.ARM_OUT_SIZE)
+        self.R_wr_out = np.zeros(9)
+        self.zero_w = np.zeros(6)
+        self.zero3 = np.zeros(3)
+        self.surface_frame = setup.surface is not None and s.arm.frame == "surface"
         self.force_axes = np.array(s.arm.selection) > 0.5
         self.sat_limits = np.array([math.inf if v == 0 else v for v in s.sensor.saturation])
         self.holding = False
@@ -69,36 +86,51 @@ class ArmNode(ControllerNode):
         self.x_hold_w = None
         self.R_wr = None
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", ARM_COLUMNS)
-        self.u = np.zeros(setup.arm.n)
+        self.u = np.zeros(n)
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """Load the compiled entry points now (from numba's cache, tens of ms each the first
+        time), on scratch copies, so the first tick of the run does not wait for them."""
+        st, kin, q = self.st.copy(), self.kin.copy(), np.ascontiguousarray(self.setup.q0)
+        ticks.reference_at(self.p, 0.0, self.ref.copy())
+        ticks.kinematics(kin, self.p, q, np.zeros(3))
+        ticks.arm_tick(st, self.p, kin, q, np.zeros(3), np.zeros(6), self.ref.copy(),
+                       np.zeros(3), False, self.res.copy(), self.R_wr_out.copy())  # fmt: skip
 
     def _switch(self, to_hold: bool) -> None:
-        """Carry the position integrators between the two controllers (bumpless)."""
-        a, b = (self.ctl, self.hold_ctl) if to_hold else (self.hold_ctl, self.ctl)
-        integral = b.pid_x.integral.copy()
+        """Carry the position integrators between the two laws' states (bumpless)."""
+        a, b = (self.st, self.hold_st) if to_hold else (self.hold_st, self.st)
+        ia, ib = a[0]["pid_x"]["integral"], b[0]["pid_x"]["integral"]
         keep = ~self.force_axes if not to_hold else np.ones(3, dtype=bool)
-        integral[keep] = a.pid_x.integral[keep]
+        integral = np.array(ib)
+        integral[keep] = ia[keep]
         if to_hold:
             integral[self.force_axes] = 0.0
-        b.pid_x.reset(integral)
+        b[0]["pid_x"]["integral"] = integral
+        b[0]["pid_x"]["started"] = 0.0  # no derivative kick on the first step
         self.holding = to_hold
 
     def compute(self, k: int, js, odom, wrench) -> None:
+        t0 = self.compute_stats.start()  # the tick's compute: reference, checks and law
         s, st = self.setup.scenario, self.setup
         t = k * st.dt
         now = self.clock.now_ns()
-        ref = st.task(t)
-        f_d, f_d_dot = force_reference(s.task.force_n, s.task.force_ramp_s, t)
-        q = js.position
-        eta, eta_dot = odom[1].eta, odom[1].eta_dot
-        w = wrench[1].wrench
-        x_rigid = pose_in_world(st.arm.fk(q), eta, st.mounting)[:3, 3]
+        q = np.ascontiguousarray(js.position, dtype=float)
+        eta = np.ascontiguousarray(odom[1].eta, dtype=float)
+        eta_dot = np.ascontiguousarray(odom[1].eta_dot, dtype=float)
+        w = np.ascontiguousarray(wrench[1].wrench, dtype=float)
+        ref = self.ref
+        ticks.reference_at(self.p, t, ref)  # task and force references at t
+        f_d = float(ref[18])
+        ticks.kinematics(self.kin, self.p, q, eta)  # once this tick: poses, Jacobians
         bad = check_force(w, wrench[1].saturated, self.sat_limits, k - wrench[0],
                           self.cfg.force_stale_periods * st.n_arm)  # fmt: skip
         if bad is not None:
             self.good_streak = 0
             self.faults.raise_(bad, "force axes hold position", t, now)
             if not self.holding:
-                self.x_hold_w = x_rigid
+                self.x_hold_w = np.array(self.kin[0]["x_e_w"])  # the rigid tool point now
                 self._switch(True)
         elif self.holding:
             self.good_streak += 1
@@ -106,38 +138,45 @@ class ArmNode(ControllerNode):
                 for code in ("FORCE_NAN", "FORCE_SATURATED", "FORCE_STALE"):
                     self.faults.clear(code, "force samples good again", t, now)
                 self._switch(False)
-        normal = None
-        if st.surface is not None and s.arm.frame == "surface":
-            normal = st.surface.normal(st.surface.closest_point(x_rigid))
-        if self.holding:
+        normal, has_normal = self.zero3, False
+        if self.surface_frame:  # the surface's outward normal near the rigid tool point
+            surface, x_rigid = self.setup.surface, np.array(self.kin[0]["x_e_w"])
+            normal, has_normal = surface.normal(surface.closest_point(x_rigid)), True
+        if self.holding:  # the force axes of r hold the point where the fault came
             R = self.R_wr if self.R_wr is not None else np.eye(3)
             sigma = np.diag(self.force_axes.astype(float))
-            x_ref = ref.x_w + R @ sigma @ R.T @ (self.x_hold_w - ref.x_w)
-            ref = ref._replace(x_w=x_ref)
-            out = self.hold_ctl.step(ArmInputs(q, eta, eta_dot, np.zeros(6), ref, 0.0, 0.0,
-                                               normal))  # fmt: skip
+            x_ref = ref[0:3].copy()
+            ref[0:3] = x_ref + R @ sigma @ R.T @ (self.x_hold_w - x_ref)
+            ref[18] = ref[19] = 0.0
+            law_st, law_p, w_law = self.hold_st, self.hold_p, self.zero_w
         else:
-            out = self.ctl.step(ArmInputs(q, eta, eta_dot, w, ref, f_d, f_d_dot, normal))
-        self.R_wr = out.R_wr
-        if out.fault:  # the law's latched stop (force limit, sensor, singularity): u is zero
-            kind = out.fault.split(":", 1)[0].upper().replace(" ", "_")
-            self.faults.raise_(f"ARM_{kind}", out.fault, t, now)
-        if np.all(np.isfinite(out.u)):
-            self.u = out.u
-            self.send(JointVelocityCommand(out.u), k)
+            law_st, law_p, w_law = self.st, self.p, w
+        ticks.arm_tick(law_st, law_p, self.kin, q, eta_dot, w_law, ref, normal, has_normal,
+                       self.res, self.R_wr_out)  # fmt: skip
+        u = np.array(law_st[0]["u"])
+        self.compute_stats.stop(t0)
+        res = self.res
+        self.R_wr = self.R_wr_out.reshape(3, 3).copy()
+        fault = Fault(int(law_st[0]["fault"]))
+        if fault:  # the law's latched stop (force limit, sensor, singularity): u is zero
+            text = message(fault, t, float(law_st[0]["fault_value"]), arm=s.arm)
+            self.faults.raise_(f"ARM_{fault.name}", text, t, now)
+        if np.all(np.isfinite(u)):
+            self.u = u
+            self.send(JointVelocityCommand(u), k)
         else:  # never send it: the plant's watchdog stops the arm
             self.faults.raise_("ARM_NONFINITE", "the arm law gave a non-finite command", t, now)
         if self.rows is not None:
             R = self.rows
             R.set("tick", k)
-            R.set("ee_ref_x", ref.x_w)
+            R.set("ee_ref_x", ref[0:3])
             R.set("force_ref_z", -f_d)
-            R.set("ep_x", out.e_x_r)
-            R.set("ef_z", out.e_f_r[2] if not self.holding else np.nan)
-            R.set("ori_err", out.ori_err)
-            R.set("u1", out.u)
-            R.set("dls_active", float(out.dls))
-            R.set("arm_limited", float(out.limited))
+            R.set("ep_x", res[0:3])
+            R.set("ef_z", res[3] if not self.holding else np.nan)
+            R.set("ori_err", res[4])
+            R.set("u1", u)
+            R.set("dls_active", res[5])
+            R.set("arm_limited", res[6])
             R.set("force_hold", float(self.holding))
             R.commit()
 

@@ -6,11 +6,12 @@ import argparse
 import sys
 from pathlib import Path
 
+from uvms.usage import UsageError, load_scenario_arg
+
 __all__ = ["add_commands"]
 
 
 def _node(args: argparse.Namespace) -> int:
-    from uvms.cli import UsageError
     from uvms.runtime.config import load_config
     from uvms.runtime.runner import make_node, run_node, set_priority
 
@@ -25,11 +26,11 @@ def _node(args: argparse.Namespace) -> int:
 
 
 def _up(args: argparse.Namespace) -> int:
-    from uvms.cli import OutputDir, UsageError, _load
+    from uvms.outputs import OutputDir
     from uvms.runtime.setup import build_setup
     from uvms.runtime.supervisor import run_up
 
-    scenario = _load(args.scenario, args.set)
+    scenario = load_scenario_arg(args.scenario, args.set)
     how = " ".join(["uvms up", args.scenario, "--transport", args.transport]
                    + [f"--set {a}" for a in args.set])  # fmt: skip
     settings = {"command_delay_ticks": args.delay_ticks} if args.delay_ticks is not None else {}

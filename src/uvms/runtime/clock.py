@@ -2,17 +2,22 @@
 
 A loop's k-th deadline is ``epoch + k * period`` (integers, no drift). Lateness is the start
 of the work minus its deadline; :class:`LoopStats` keeps every lateness (preallocated in
-chunks) and summarises mean period, jitter percentiles and overruns.
+chunks) and summarises mean period, jitter percentiles and overruns. :class:`ComputeStats`
+keeps how long each tick's own computation took (the law or the plant step alone, timed with
+``time.perf_counter_ns``), apart from the waiting and the messaging around it.
+
+Summaries are strict JSON: a figure with no sample behind it is None (``null``), never NaN.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from array import array
 
 import numpy as np
 
-__all__ = ["MonotonicClock", "FakeClock", "LoopStats"]
+__all__ = ["MonotonicClock", "FakeClock", "LoopStats", "ComputeStats", "finite_or_none"]
 
 
 class MonotonicClock:
@@ -43,6 +48,12 @@ class FakeClock:
         self.t_ns += round(dt_s * 1e9)
 
 
+def finite_or_none(x: float) -> float | None:
+    """``x`` as a float, or None where it is not finite (strict JSON has no NaN)."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
 class LoopStats:
     """Start times and lateness (ns) of a periodic loop's iterations, and its overruns."""
 
@@ -57,18 +68,52 @@ class LoopStats:
         self.starts.append(start_ns)
         self.lateness.append(start_ns - deadline_ns)
 
-    def summary(self) -> dict[str, float | int]:
-        """period_mean_s, jitter_p50_s, jitter_p99_s (of |lateness|), overruns, rephases."""
+    def summary(self) -> dict[str, float | int | None]:
+        """period_mean_s, jitter_p50_s, jitter_p99_s, jitter_max_s (of |lateness|; None
+        without samples, period_mean_s None under two), iterations, overruns, rephases."""
         s = np.frombuffer(self.starts, dtype=np.int64)
         lat = np.abs(np.frombuffer(self.lateness, dtype=np.int64)) * 1e-9
         n = s.size
         return {
             "period_s": self.period_s,
             "iterations": int(n),
-            "period_mean_s": float((s[-1] - s[0]) * 1e-9 / (n - 1)) if n > 1 else float("nan"),
-            "jitter_p50_s": float(np.percentile(lat, 50)) if n else float("nan"),
-            "jitter_p99_s": float(np.percentile(lat, 99)) if n else float("nan"),
-            "jitter_max_s": float(lat.max()) if n else float("nan"),
+            "period_mean_s": float((s[-1] - s[0]) * 1e-9 / (n - 1)) if n > 1 else None,
+            "jitter_p50_s": float(np.percentile(lat, 50)) if n else None,
+            "jitter_p99_s": float(np.percentile(lat, 99)) if n else None,
+            "jitter_max_s": float(lat.max()) if n else None,
             "overruns": int(self.overruns),
             "rephases": int(self.rephases),
+        }
+
+
+class ComputeStats:
+    """Durations (ns) of one computation per tick: the law or the plant step alone.
+
+    ``start()`` before the computation and ``stop(t0)`` after it (``time.perf_counter_ns``:
+    the finest clock, not the loop's monotonic one, which sets the deadlines).
+    """
+
+    def __init__(self) -> None:
+        self.ns = array("q")
+
+    @staticmethod
+    def start() -> int:
+        return time.perf_counter_ns()
+
+    def stop(self, t0_ns: int) -> None:
+        self.ns.append(time.perf_counter_ns() - t0_ns)
+
+    def add(self, duration_ns: int) -> None:
+        self.ns.append(int(duration_ns))
+
+    def summary(self) -> dict[str, float | int | None]:
+        """compute_p50_s, compute_p99_s, compute_max_s (s; None without samples) and
+        compute_samples."""
+        d = np.frombuffer(self.ns, dtype=np.int64) * 1e-9
+        n = d.size
+        return {
+            "compute_samples": int(n),
+            "compute_p50_s": float(np.percentile(d, 50)) if n else None,
+            "compute_p99_s": float(np.percentile(d, 99)) if n else None,
+            "compute_max_s": float(d.max()) if n else None,
         }

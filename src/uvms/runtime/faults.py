@@ -10,6 +10,8 @@ import json
 from collections.abc import Callable
 from pathlib import Path
 
+from uvms.faults import Fault
+
 __all__ = ["FAULT_CODES", "FaultLog"]
 
 FAULT_CODES = {
@@ -25,6 +27,14 @@ FAULT_CODES = {
     "PEER_LOST_VEHICLE": "nothing from the vehicle for 3 periods",
     "DEADLINE_OVERRUN": "the loop fell behind by more than its lag limit and re-phased",
     "STOPPED": "stopped by a signal before the end of the run",
+    # the arm law's own latched stops (zero command), one per uvms.faults.Fault of the law;
+    # the text of each event is uvms.faults.message's
+    **{
+        f"ARM_{f.name}": f"the arm law stopped itself ({f.name.lower().replace('_', ' ')}): "
+        "zero command, latched"
+        for f in Fault
+        if f not in (Fault.NONE, Fault.DIVERGED)
+    },
 }
 
 

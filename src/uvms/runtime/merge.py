@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from uvms.atomic import write_text_atomic
+from uvms.runtime import strict_json
 from uvms.runtime.recorder import read_rows
 from uvms.runtime.setup import RunSetup
 from uvms.sim.result import SIGNALS, Result
@@ -95,7 +96,8 @@ def merge_faults(nodes_dir: Path, out: Path) -> list[dict]:
 
 
 def merge_timing(nodes_dir: Path, out: Path, pids: dict[str, int], exits: dict) -> dict:
-    """Per node: pid, period_mean_s, jitter_p50_s, jitter_p99_s, overruns (and more)."""
+    """Per node: pid, period_mean_s, jitter_p50_s, jitter_p99_s, overruns, compute_p50_s,
+    compute_p99_s (and more), to ``out`` as strict JSON (a figure without samples: null)."""
     timing = {}
     for node, pid in pids.items():
         p = nodes_dir / node / "timing.json"
@@ -103,9 +105,12 @@ def merge_timing(nodes_dir: Path, out: Path, pids: dict[str, int], exits: dict) 
                                                              "period_mean_s": None,
                                                              "jitter_p50_s": None,
                                                              "jitter_p99_s": None,
+                                                             "compute_p50_s": None,
+                                                             "compute_p99_s": None,
                                                              "overruns": None}  # fmt: skip
         d["pid"] = pid
         d["exit"] = exits.get(node)
         timing[node] = d
-    out.write_text(json.dumps(timing, indent=1) + "\n")
+    timing = strict_json.strict(timing)
+    write_text_atomic(out, strict_json.dumps(timing))
     return timing

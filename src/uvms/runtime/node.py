@@ -8,12 +8,12 @@ arm periods (the runtime's communication period, 7 ms in the thesis) is lost
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 
 from uvms.atomic import write_text_atomic
-from uvms.runtime.clock import LoopStats, MonotonicClock
+from uvms.runtime import strict_json
+from uvms.runtime.clock import ComputeStats, LoopStats, MonotonicClock
 from uvms.runtime.config import RuntimeConfig
 from uvms.runtime.faults import FaultLog
 from uvms.runtime.messages import (
@@ -62,6 +62,7 @@ class Node:
         self.hb_next_ns: int | None = None
         self.hb_state = Heartbeat.WAITING
         self.stats = LoopStats(setup.n_arm * setup.dt)
+        self.compute_stats = ComputeStats()  # the law or plant step of each tick alone
 
     # -- messages ---------------------------------------------------------------------------
     @property
@@ -158,13 +159,16 @@ class Node:
 
     # -- results ----------------------------------------------------------------------------
     def timing(self) -> dict:
-        """This node's timing figures and packet counts (timing.json)."""
+        """This node's timing figures and packet counts (timing.json): the loop's period and
+        jitter, and ``compute_p50_s`` / ``compute_p99_s``, the time of each tick's own
+        computation (None where there was none)."""
         return {
             "node": self.name,
             "pid": os.getpid(),
             "transport": self.cfg.transport,
             "nice": getattr(self, "nice", None),
             **self.stats.summary(),
+            **self.compute_stats.summary(),
             "packets_accepted": self.dec.accepted,
             "packets_dropped": dict(self.dec.drops),
             "send_errors": getattr(self.tr, "send_errors", 0),
@@ -172,8 +176,7 @@ class Node:
 
     def write_timing(self) -> None:
         if self.out_dir is not None:
-            text = json.dumps(self.timing(), indent=1) + "\n"
-            write_text_atomic(self.out_dir / "timing.json", text)
+            write_text_atomic(self.out_dir / "timing.json", strict_json.dumps(self.timing()))
 
     def close(self) -> None:
         self.write_timing()

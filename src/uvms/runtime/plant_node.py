@@ -9,17 +9,17 @@ Odometry and JointState of the state at that tick and writes its log row.
 
 Commands: the arm's joint velocity computed from the state of tick k is used from tick
 ``k + command_delay_ticks`` (or on arrival, if it comes later), the vehicle's body velocity
-likewise, through the watchdogs of :mod:`uvms.runtime.watchdog`. Unlike :class:`Plant.step`,
-the ROV emulation runs in the vehicle node (as on the thesis's lower computer): the Nomad
-follows the commanded nu (fig. 3.5).
+likewise, through the watchdogs of :mod:`uvms.runtime.watchdog`. The plant is the simulator's
+kernels on the same parameter record, one compiled call a tick
+(:func:`uvms.sim.plant.plant_tick_commanded`, the node holding the state): unlike
+:meth:`Plant.step`, the ROV emulation runs in the vehicle node (as on the thesis's lower
+computer), and the Nomad follows the commanded nu (fig. 3.5).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from uvms.contact.reaction import planar_wrench
-from uvms.frames import R_wv
 from uvms.runtime.clock import LoopStats
 from uvms.runtime.messages import (
     Heartbeat,
@@ -31,10 +31,9 @@ from uvms.runtime.messages import (
 from uvms.runtime.node import Node
 from uvms.runtime.recorder import RowWriter
 from uvms.runtime.watchdog import CommandWatchdog
-from uvms.sim.plant import Plant, PlantState
-from uvms.vehicles import nomad_step
+from uvms.sim.plant import plant_tick_commanded
 
-__all__ = ["PlantNode", "step_commanded", "PLANT_COLUMNS"]
+__all__ = ["PlantNode", "PLANT_COLUMNS"]
 
 PLANT_COLUMNS = (
     "tick", "ee_x", "ee_y", "ee_z", "force_x", "force_y", "force_z", "veh_x", "veh_y",
@@ -43,32 +42,6 @@ PLANT_COLUMNS = (
     "veh_v", "veh_r", "veh_moment_z", "push_x", "push_y", "push_z", "plant_limited",
     "sensor_saturated", "arm_u_applied_norm", "wall_s",
 )  # fmt: skip
-
-
-def step_commanded(
-    plant: Plant, st: PlantState, u: np.ndarray, nu: np.ndarray, t_next: float
-) -> PlantState:
-    """:meth:`Plant.step` with the Nomad following a commanded body velocity nu (3,) in v
-    (m/s, m/s, rad/s) instead of the built-in ROV model: joints as there (4.22 or the
-    first-order inner loop of fig. 4.2, clamped to the limits), Nomad ``cmd_w = R_wv nu``."""
-    dt, arm = plant.dt, plant.arm
-    u = np.asarray(u, dtype=float)
-    if plant.T_joint is None:
-        q_dot = u
-    else:
-        q_dot = u + (st.q_dot - u) * np.exp(-dt / plant.T_joint)
-    q = st.q + q_dot * dt
-    q_c = np.clip(q, arm.q_min, arm.q_max)
-    limited = bool(np.any(q_c != q))
-    if limited:
-        q_dot = np.where(q_c != q, 0.0, q_dot)
-    nu = np.asarray(nu, dtype=float)
-    nomad = nomad_step(plant.nomad_params, st.nomad, R_wv(float(st.nomad.eta[2])) @ nu, dt)
-    x, tip_c, push_w, s, reading, tau_E6 = plant._measure(q_c, nomad, t_next, st.sensor, False)
-    return PlantState(
-        q_c, q_dot, nomad, nu, s, reading, planar_wrench(tau_E6), tau_E6, x, tip_c, push_w,
-        limited,
-    )  # fmt: skip
 
 
 def _newest_due(cmds: list, j: int, delay: int):
@@ -103,6 +76,7 @@ class PlantNode(Node):
         self.epoch_ns: int | None = None
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", PLANT_COLUMNS)
         self.stats = LoopStats(setup.dt)  # per tick; an overrun: a tick over a period late
+        self.plant.step_commanded(self.st, self.u, np.zeros(3), setup.dt)  # load it now
 
     def on_message(self, h, msg) -> None:
         if h.type == MsgType.ARM_CMD:
@@ -142,8 +116,13 @@ class PlantNode(Node):
         nu, ch = self.veh_wd.output(j)
         self._changes(ch, "VEH", "no vehicle command: the Nomad stops")
         self.u = u
-        self.st = step_commanded(self.plant, self.st, u, nu, (j + 1) * self.setup.dt)
-        self.limited |= self.st.joint_limited
+        t0 = self.compute_stats.start()
+        st, pl = self.st, self.plant
+        u_a, nu_a = np.ascontiguousarray(u, dtype=float), np.ascontiguousarray(nu, dtype=float)
+        plant_tick_commanded(st.ps, st.kin, pl.p, pl.pushes, pl.noise, u_a, nu_a,
+                             (j + 1) * self.setup.dt)  # fmt: skip
+        self.compute_stats.stop(t0)
+        self.limited |= bool(st.ps[0]["joint_limited"])
         self.k += 1
         if self.k % n == 0:
             self.publish()
@@ -152,24 +131,25 @@ class PlantNode(Node):
         """Send the state of tick k (wrench, odometry, joints, in that order) and log a row."""
         st, k = self.st, self.k
         self.tick = k
-        r = st.reading
-        w = np.asarray(r.wrench, dtype=float)
-        sat = int(sum(1 << i for i, s in enumerate(np.atleast_1d(r.saturated)) if s))
+        w = st.reading_wrench
+        sat = int(sum(1 << i for i, s in enumerate(st.reading_saturated) if s))
         self.send(WrenchStamped(w[:3], w[3:], sat), k)
-        self.send(Odometry(st.nomad.eta, st.nomad.eta_dot), k)
+        eta = st.eta
+        self.send(Odometry(eta, st.eta_dot), k)
         self.send(JointState(st.q, st.q_dot, self.limited), k)
         if self.rows is not None:
             R = self.rows
             R.set("tick", k)
-            R.set("ee_x", st.x_rigid_w if st.tip is None else st.tip.x_tip_w)
+            tau_E6 = st.tau_E6
+            R.set("ee_x", st.x_tip_w)  # the deformed tip (the rigid point when free)
             R.set("force_x", w)
-            R.set("veh_x", st.nomad.eta)
+            R.set("veh_x", eta)
             R.set("q1", st.q)
-            R.set("veh_force_x", st.tau_E6[:2])
+            R.set("veh_force_x", tau_E6[:2])
             R.set("ee_rigid_x", st.x_rigid_w)
-            R.set("penetration", 0.0 if st.tip is None else st.tip.delta)
+            R.set("penetration", st.delta)
             R.set("veh_u", st.nu)
-            R.set("veh_moment_z", st.tau_E6[5])
+            R.set("veh_moment_z", tau_E6[5])
             R.set("push_x", st.push_w)
             R.set("plant_limited", float(self.limited))
             R.set("sensor_saturated", float(sat != 0))

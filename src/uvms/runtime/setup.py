@@ -1,5 +1,6 @@
 """The pieces of a run built from a scenario exactly as :func:`uvms.sim.simulate` builds them,
-so the nodes compute what the in-process loop computes."""
+so the nodes compute what the in-process loop computes: the same parameter record
+(:func:`uvms.sim.params.build_params`) for the same kernels."""
 
 from __future__ import annotations
 
@@ -8,19 +9,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from uvms.arms import zebra_zero
-from uvms.control.arm import ArmController
+from uvms.control.arm import ArmController, kernel_unsupported
 from uvms.control.vehicle import VehicleController
 from uvms.frames import zenom_mounting
 from uvms.scenarios.schema import Scenario
+from uvms.sim.params import Params, build_params, build_surface, run_start
 from uvms.sim.plant import Plant
-from uvms.sim.simulate import build_plant, build_surface, run_start
 
 __all__ = ["RunSetup", "build_setup"]
 
 
 @dataclass(frozen=True)
 class RunSetup:
-    """Scenario, arm, mounting, surface, task, q* and the integer periods (plant ticks)."""
+    """Scenario, arm, mounting, surface, task, q* and the integer periods (plant ticks);
+    params: the kernels' parameters of the run (record, pushes, noise table)."""
 
     scenario: Scenario
     arm: object
@@ -35,9 +37,10 @@ class RunSetup:
     n_arm: int
     n_veh: int
     n_ticks: int
+    params: Params
 
     def plant(self) -> Plant:
-        return build_plant(self.scenario, self.arm, self.mounting, self.surface)
+        return Plant(self.params)
 
     def arm_controller(self, spec=None) -> ArmController:
         s = self.scenario
@@ -48,12 +51,18 @@ class RunSetup:
 
 
 def build_setup(s: Scenario) -> RunSetup:
-    """Check and build the run's pieces (ValueError naming the field, as simulate does)."""
+    """Check and build the run's pieces (ValueError naming the field, as simulate does).
+
+    The nodes run the kernels: an option they do not have yet is refused here, naming it."""
     arm, mounting = zebra_zero(), zenom_mounting()
+    why = kernel_unsupported(arm, mounting, s.arm)
+    if why is not None:
+        raise ValueError(f"{why}: the runtime's kernels do not have this option yet")
     dt = s.plant_dt_s
     q0, eta0, T_we0, task, q_star = run_start(s, arm, mounting)
     return RunSetup(
         s, arm, mounting, build_surface(s.surface), task,
         q_star, q0, eta0, T_we0[:3, 3], dt,
         round(s.arm.period_s / dt), round(s.vehicle.period_s / dt), round(s.duration_s / dt),
+        build_params(s, arm, mounting),
     )  # fmt: skip

@@ -21,6 +21,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from uvms.outputs import write_scenario
 from uvms.runtime.config import NODES, RuntimeConfig, config_to_toml
 from uvms.runtime.merge import merge_faults, merge_rows, merge_timing
 from uvms.runtime.setup import build_setup
@@ -60,8 +61,6 @@ class UpResult:
 def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
            settings: dict | None = None, on_start=None) -> UpResult:  # fmt: skip
     """Run ``scenario`` as three processes; files in ``out``. on_start(pids) once started."""
-    from uvms.cli import _write_scenario
-
     setup = build_setup(scenario)  # check before starting anything
     out.mkdir(parents=True, exist_ok=True)
     nodes_dir = out / "nodes"
@@ -69,7 +68,7 @@ def run_up(scenario, out: Path, transport: str = "zenoh", how: str = "uvms up",
     nodes_dir.mkdir()
     for name in ("signals.csv", "timing.json", "faults.jsonl"):
         (out / name).unlink(missing_ok=True)
-    _write_scenario(scenario, out / "scenario.toml", how)
+    write_scenario(scenario, out / "scenario.toml", how)
     ports = free_ports(3)
     endpoints = {n: f"127.0.0.1:{p}" for n, p in zip(NODES, ports, strict=True)}
     cfg = RuntimeConfig(

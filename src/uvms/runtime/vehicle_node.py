@@ -1,24 +1,28 @@
-"""The vehicle node, the thesis's lower computer: :class:`VehicleController` every vehicle
-period (140 ms) and the ROV emulation (fig. 3.5), sending the body velocity nu to the Nomad.
+"""The vehicle node, the thesis's lower computer: the vehicle controller every vehicle period
+(140 ms) and the ROV emulation (fig. 3.5), sending the body velocity nu to the Nomad.
 
-The emulation integrates ``M nu_dot + C nu + D nu = tau + tau_E`` (3.8) with RK4 at the plant
-tick, as :class:`uvms.sim.plant.Plant` does, one arm period ahead of each state received:
-tau held from the last controller update, tau_E the measured wrench of that state carried to
-the vehicle (4.51). It sends the mean nu over that period (the zero-order hold that moves the
-Nomad as far as the per-tick nu would), stamped with the state's tick.
+Both run the kernels the simulator runs, on the same parameter record, through the compiled
+entry points of :mod:`uvms.control.ticks`: :func:`uvms.kernels.vehicle.vehicle_step` (state
+held by the node) and the emulation, which integrates ``M nu_dot + C nu + D nu = tau + tau_E``
+(3.8) with RK4 at the plant tick (:func:`uvms.kernels.rov.rk4_nu`), one arm period ahead of
+each state received: tau held from the last controller update, tau_E the measured wrench of
+that state carried to the vehicle (4.51). It sends the mean nu over that period (the
+zero-order hold that moves the Nomad as far as the per-tick nu would), stamped with the
+state's tick.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from uvms.contact.reaction import planar_wrench, wrench_on_vehicle
-from uvms.control.vehicle import VehicleInputs
-from uvms.runtime.clock import LoopStats
+from uvms.control import ticks
+from uvms.kernels import records
+from uvms.kernels.kinematics import Kinematics
+from uvms.kernels.vehicle import init_vehicle_state
+from uvms.runtime.clock import ComputeStats, LoopStats
 from uvms.runtime.controller_node import ControllerNode
 from uvms.runtime.messages import BodyVelocityCommand
 from uvms.runtime.recorder import RowWriter
-from uvms.vehicles import Rov3Params, rk4_step, rov3
 
 __all__ = ["VehicleNode", "VEHICLE_COLUMNS"]
 
@@ -35,51 +39,67 @@ class VehicleNode(ControllerNode):
 
     def __init__(self, cfg, setup, transport, clock=None, out_dir=None) -> None:
         super().__init__(cfg, setup, transport, clock, out_dir)
-        r = setup.scenario.rov
-        self.rov = Rov3Params(r.m, r.d_lin, r.d_quad)
-        self.ctl = setup.vehicle_controller()
-        self.ctl.reset()
+        self.p = ticks.one(setup.params.p)  # the run's parameters, as the simulator's
+        self.vst = ticks.one(init_vehicle_state(setup.scenario.vehicle.hysteresis))
+        self.kin = ticks.one(records.record(Kinematics()))  # this tick's kinematics
+        self.ref = np.zeros(ticks.REF_SIZE)
         self.nu = np.zeros(3)
         self.tau = np.zeros(3)
         self.k_int: int | None = None
         self.last_ctl_tick = -1
         self.ctl_stats = LoopStats(setup.n_veh * setup.dt)
+        self.ctl_compute = ComputeStats()  # the controller's step alone
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", VEHICLE_COLUMNS)
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """Load the compiled entry points now, on scratch copies (see ArmNode._warm_up)."""
+        kin, z3 = self.kin.copy(), np.zeros(3)
+        ticks.kinematics(kin, self.p, np.ascontiguousarray(self.setup.q0), z3)
+        ticks.reference_at(self.p, 0.0, self.ref.copy())
+        ticks.vehicle_tick(self.vst.copy(), self.p, kin, z3, np.zeros(6), self.ref.copy())
+        ticks.rov_emulation(self.p, kin, z3.copy(), z3, np.zeros(6), 1, 1, self.setup.dt,
+                            np.zeros(3))  # fmt: skip
 
     def compute(self, k: int, js, odom, wrench) -> None:
+        t0 = self.compute_stats.start()  # the tick's compute: controller (when due), emulation
         st = self.setup
-        q, eta = js.position, odom[1].eta
-        w = wrench[1].wrench
+        q = np.ascontiguousarray(js.position, dtype=float)
+        eta = np.ascontiguousarray(odom[1].eta, dtype=float)
+        w = np.ascontiguousarray(wrench[1].wrench, dtype=float)
         if not np.all(np.isfinite(w)):
             w = np.zeros(6)  # the arm node reports the bad sample; keep it out of the ROV
+        ticks.kinematics(self.kin, self.p, q, eta)  # once this tick
+        logged = None
         if self.last_ctl_tick < 0 or k // st.n_veh > self.last_ctl_tick // st.n_veh:
             self.ctl_stats.record(self.epoch_ns + k * self.dt_ns, self.clock.now_ns())
-            out = self.ctl.step(VehicleInputs(eta, q, w, st.task(k * st.dt)))
-            self.tau, self.last_ctl_tick = out.tau, k
-            if self.rows is not None:
-                R = self.rows
-                R.set("tick", k)
-                R.set("veh_ref_x", out.eta_ref)
-                R.set("veh_tau_x", out.tau)
-                R.set("heading_offset", out.mu)
-                R.set("vehicle_moving", float(out.moving))
-                R.commit()
-        T_bp = st.arm.fk_wrist(q)
-        M = st.mounting
-        tau_E = planar_wrench(wrench_on_vehicle(
-            M.R_vb @ T_bp[:3, :3], M.x_b_v + M.R_vb @ T_bp[:3, 3], w[:3], w[3:]))  # fmt: skip
+            t0_ctl = self.ctl_compute.start()
+            ticks.reference_at(self.p, k * st.dt, self.ref)
+            ticks.vehicle_tick(self.vst, self.p, self.kin, eta, w, self.ref)
+            self.ctl_compute.stop(t0_ctl)
+            v = self.vst[0]
+            self.tau, self.last_ctl_tick = np.array(v["tau"]), k
+            logged = (np.array(v["eta_ref"]), float(v["mu"]), float(v["moving"]))
         n = st.n_arm
         target = k + n
         if self.k_int is None or self.k_int < k - self.max_catch_up_periods * n:
             self.k_int = k
-        tau_total = self.tau + tau_E
-        nus = []
-        for _ in range(max(0, target - self.k_int)):
-            self.nu = rk4_step(lambda x: rov3.nu_dot(self.rov, x, tau_total), self.nu, st.dt)
-            nus.append(self.nu)
+        steps = max(0, target - self.k_int)
+        n_mean = min(n, steps)
+        nu_sum = np.zeros(3)
+        ticks.rov_emulation(self.p, self.kin, self.nu, self.tau, w, steps, n_mean, st.dt, nu_sum)
         self.k_int = max(self.k_int, target)
-        cmd = np.mean(nus[-n:], axis=0) if nus else self.nu
+        cmd = nu_sum / n_mean if n_mean else self.nu.copy()
+        self.compute_stats.stop(t0)
         self.send(BodyVelocityCommand(cmd), k)
+        if logged is not None and self.rows is not None:
+            R = self.rows
+            R.set("tick", k)
+            R.set("veh_ref_x", logged[0])
+            R.set("veh_tau_x", self.tau)
+            R.set("heading_offset", logged[1])
+            R.set("vehicle_moving", logged[2])
+            R.commit()
 
     def close_rows(self) -> None:
         if self.rows is not None:
@@ -87,5 +107,5 @@ class VehicleNode(ControllerNode):
 
     def timing(self) -> dict:
         d = super().timing()
-        d["controller"] = self.ctl_stats.summary()
+        d["controller"] = {**self.ctl_stats.summary(), **self.ctl_compute.summary()}
         return d

@@ -80,10 +80,15 @@ def check_force(wrench: np.ndarray, saturated_bits: int, limits: np.ndarray, age
     limits: (6,) saturation of each axis (inf: none); an axis at or beyond it counts.
     age_ticks: ticks between the sample and the joint state used with it.
     """
-    if not all(math.isfinite(float(w)) for w in wrench):
-        return "FORCE_NAN"
-    if saturated_bits or bool(np.any(np.abs(wrench) >= limits)):
+    w = np.asarray(wrench, dtype=float).tolist()  # six floats: plain Python is the quickest
+    for v in w:
+        if not math.isfinite(v):
+            return "FORCE_NAN"
+    if saturated_bits:
         return "FORCE_SATURATED"
+    for v, lim in zip(w, np.asarray(limits, dtype=float).tolist(), strict=True):
+        if abs(v) >= lim:
+            return "FORCE_SATURATED"
     if age_ticks > stale_ticks:
         return "FORCE_STALE"
     return None

@@ -15,6 +15,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import difflib
+import functools
 import json
 import os
 import re
@@ -143,6 +144,13 @@ def _convert(hint: Any, value: object, path: str) -> object:
     return _scalar(hint, value, path)
 
 
+@functools.cache
+def _fields_of(cls: type) -> tuple[dict[str, Any], tuple[str, ...]]:
+    """(type hints, names of the init fields) of a schema dataclass: resolved once per class
+    (``typing.get_type_hints`` is most of the time it takes to build a scenario)."""
+    return typing.get_type_hints(cls), tuple(f.name for f in dataclasses.fields(cls) if f.init)
+
+
 def _build(cls: type, data: object, path: str) -> object:
     """An instance of the dataclass ``cls`` from the table ``data`` at dotted ``path``."""
     if not isinstance(data, Mapping):
@@ -150,8 +158,7 @@ def _build(cls: type, data: object, path: str) -> object:
             f"{path or '<top level>'}: expected a table, got {_kind(data)} {_show(data)}"
         )
     prefix = f"{path}." if path else ""
-    hints = typing.get_type_hints(cls)
-    known = [f.name for f in dataclasses.fields(cls) if f.init]
+    hints, known = _fields_of(cls)
     kwargs: dict[str, object] = {}
     for key, value in data.items():
         if key not in known:

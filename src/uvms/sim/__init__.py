@@ -1,8 +1,18 @@
-"""Simulation: the plant, the multi-rate scheduler on integer ticks, the log and its result."""
+"""Simulation: the run's parameters, the kernel loop, the log and its result."""
 
 from uvms.sim.plant import Plant, PlantState
 from uvms.sim.result import CONTRACT_COLUMNS, SIGNALS, Log, Result
-from uvms.sim.simulate import build_surface, preferred_posture, simulate
+from uvms.sim.simulate import (
+    ENGINES,
+    build_plant,
+    build_surface,
+    preferred_posture,
+    resolve_engine,
+    run_start,
+    sensor_params,
+    simulate,
+    unsupported_option,
+)
 
 __all__ = [
     "simulate",
@@ -12,6 +22,12 @@ __all__ = [
     "CONTRACT_COLUMNS",
     "Plant",
     "PlantState",
+    "ENGINES",
+    "resolve_engine",
+    "unsupported_option",
+    "build_plant",
     "build_surface",
     "preferred_posture",
+    "run_start",
+    "sensor_params",
 ]

@@ -1,143 +1,165 @@
-"""The plant: arm joints, the emulated ROV driving the Nomad, the tip's contact, the sensor.
+"""The plant for Python callers: arm joints, the emulated ROV driving the Nomad, the tip's
+contact, the sensor, on the kernels of :mod:`uvms.kernels.plant`.
 
 One :meth:`Plant.step` advances every part by the plant period dt with the controllers'
-outputs held (zero-order hold):
+outputs held (zero-order hold), by :func:`uvms.kernels.plant.plant_step`, where the models are
+written: the joints (4.22) or a first-order inner loop (fig. 4.2), clamped to the joint
+limits; the ROV emulation (fig. 3.5) ``M nu_dot + C nu + D nu = tau + tau_E`` (3.8) by RK4,
+the Nomad following ``R_wv nu`` through its own loop (fig. 3.4); the compliant tip on the
+surface (D.3) plus the pushes; the wrench at the wrist through the sensor model (6.2); tau_E,
+the reading carried to the vehicle (4.51). :meth:`Plant.step_commanded` is the same step with
+the Nomad following a commanded body velocity (the runtime's plant, whose ROV emulation runs in
+the vehicle node).
 
-- joints: ideal velocity tracking ``q_dot = u`` (4.22) or a first-order inner loop
-  ``q_ddot = (u - q_dot) / T`` (fig. 4.2), clamped to the joint limits;
-- ROV emulation (fig. 3.5): ``M nu_dot + C nu + D nu = tau + tau_E`` (3.8), RK4, then the Nomad
-  follows ``R_wv nu`` through its own fast loop (exact step);
-- contact: the rigid tool point against the surface gives ``K delta n`` (D.3), plus pushes;
-  the wrench on the tool, in the wrist frame, goes through the sensor model (6.2);
-- ``tau_E``: the measured wrench carried to the vehicle (4.51), as the ZENOM's emulation did.
+State is explicit: ``st = plant.initial_state(q0, eta0)``, ``st = plant.step(st, u, tau,
+t_next)``; the state given is never changed. A :class:`PlantState` holds the kernel's plant
+record and the kinematics of its pose (structured arrays of one element) and reads them by
+name (``st.q``, ``st.eta``, ``st.reading_wrench`` ...).
+
+The entry points (``plant_init``, ``plant_tick``, ``plant_tick_commanded``) are compiled
+calls (:func:`uvms.control.ticks.entry`) that take the records as structured arrays of one
+element (see :mod:`uvms.control.ticks` for why); they only call the kernels in order.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
 
 import numpy as np
 
-from uvms.arms.base import Arm
-from uvms.contact import (
-    CompliantTip,
-    ForceSensorParams,
-    Push,
-    Surface,
-    contact,
-    contact_wrench_in_wrist,
-    push_force,
-    sensor_init,
-    sensor_step,
-)
-from uvms.contact.reaction import planar_wrench, wrench_on_vehicle
-from uvms.frames import Mounting, R_wv
-from uvms.vehicles import NomadParams, NomadState, Rov3Params, nomad_step, rk4_step, rov3
+from uvms.control.ticks import entry, one
+from uvms.kernels import kinematics as kin_kernels
+from uvms.kernels import records
+from uvms.kernels.kinematics import R_wv
+from uvms.kernels.linalg import mv
+from uvms.kernels.nomad import nomad_step
+from uvms.kernels.plant import init_plant_state, joints_step, measure, plant_step
 
-__all__ = ["PlantState", "Plant"]
+__all__ = ["PlantState", "Plant", "plant_init", "plant_tick", "plant_tick_commanded"]
 
 
-@dataclass
+@entry
+def plant_init(ps_a, kin_a, p_a, pushes, noise, q0, eta0):
+    """At rest at q0 (n,) rad and eta0 (3,) (m, m, rad), the sensor settled at t = 0."""
+    ps, p = ps_a[0], p_a[0]
+    for j in range(ps.q.shape[0]):
+        ps.q[j] = q0[j]
+        ps.q_dot[j] = 0.0
+    for j in range(3):
+        ps.eta[j] = eta0[j]
+        ps.eta_dot[j] = 0.0
+        ps.nu[j] = 0.0
+    ps.sensor.noise_i = 0.0
+    ps.sensor.m_last = -1.0
+    measure(ps, kin_a[0], p, pushes, noise, 0.0, True)
+    ps.joint_limited = 0.0
+
+
+@entry
+def plant_tick(ps_a, kin_a, p_a, pushes, noise, u, tau, t_next):
+    """:func:`uvms.kernels.plant.plant_step` with joint rates u (n,) and ROV control tau (3,)."""
+    plant_step(ps_a[0], kin_a[0], p_a[0], pushes, noise, u, (tau[0], tau[1], tau[2]), t_next)
+
+
+@entry
+def plant_tick_commanded(ps_a, kin_a, p_a, pushes, noise, u, nu, t_next):
+    """One plant step with the Nomad following the commanded body velocity nu (3,) (v):
+    the joints (:func:`uvms.kernels.plant.joints_step`), the Nomad's loop under the command
+    ``R_wv nu`` (fig. 3.5, :func:`uvms.kernels.nomad.nomad_step`), then
+    :func:`uvms.kernels.plant.measure` at t_next."""
+    ps, kin, p = ps_a[0], kin_a[0], p_a[0]
+    d = p.d
+    dt = d.dt
+    first_order = p.arm.joint_model == 1
+    a = math.exp(-dt / p.arm.joint_time_constant_s) if first_order else 0.0
+    limited = joints_step(ps.q, ps.q_dot, u, dt, first_order, a, p.geom.q_min, p.geom.q_max)
+    ps.joint_limited = 1.0 if limited else 0.0
+    v = (nu[0], nu[1], nu[2])
+    ps.nu[0], ps.nu[1], ps.nu[2] = v
+    cmd = mv(R_wv(ps.eta[2]), v)
+    nomad_step(p.nomad, ps.eta, ps.eta_dot, cmd, dt, d.nomad_exp, d.nomad_expm1)
+    measure(ps, kin, p, pushes, noise, t_next, False)
+
+
 class PlantState:
-    """Everything that evolves in the plant (SI units, world frame unless named).
-
-    q, q_dot: (n,) joints (rad, rad/s). nomad: pose and world velocity of the base.
-    nu: (3,) emulated ROV body velocity in v. sensor: the sensor model's state.
-    reading: the last sensor reading. tau_E: (3,) planar contact wrench on the vehicle in v.
-    x_rigid_w: (3,) rigid tool point; tip: the last :class:`uvms.contact.Contact`.
-    push_w: (3,) push force on the tool now. joint_limited: a joint hit a limit this step.
+    """The plant's state: ``ps`` the :class:`uvms.kernels.plant.PlantState` record and
+    ``kin`` the kinematics at its pose (structured arrays of one element). Read by name
+    (SI units, world frame unless named): q, q_dot (n,) rad, rad/s; eta, eta_dot (3,) the
+    Nomad's pose and world velocity; nu (3,) the ROV's body velocity (v); reading_wrench (6,)
+    the sensor's reading [f; m] (wrist frame p), reading_saturated (6,) bool; tau_E6 (6,) the
+    reading carried to v (4.51), tau_E (3,) its planar part (f_x, f_y, m_z); x_rigid_w,
+    x_tip_w (3,) the rigid tool point and the deformed tip; delta the penetration (m);
+    push_w (3,) the push on the tool (N); joint_limited: a joint hit a limit this step.
     """
 
-    q: np.ndarray
-    q_dot: np.ndarray
-    nomad: NomadState
-    nu: np.ndarray
-    sensor: object
-    reading: object
-    tau_E: np.ndarray
-    tau_E6: np.ndarray
-    x_rigid_w: np.ndarray
-    tip: object
-    push_w: np.ndarray
-    joint_limited: bool = False
+    __slots__ = ("ps", "kin")
+
+    def __init__(self, ps: np.ndarray, kin: np.ndarray) -> None:
+        self.ps, self.kin = ps, kin
+
+    def copy(self) -> PlantState:
+        return PlantState(self.ps.copy(), self.kin.copy())
+
+    def _f(self, name: str) -> np.ndarray:
+        return np.array(self.ps[0][name])
+
+    q = property(lambda self: self._f("q"))
+    q_dot = property(lambda self: self._f("q_dot"))
+    eta = property(lambda self: self._f("eta"))
+    eta_dot = property(lambda self: self._f("eta_dot"))
+    nu = property(lambda self: self._f("nu"))
+    tau_E6 = property(lambda self: self._f("tau_e6"))
+    tau_E = property(lambda self: self._f("tau_e6")[[0, 1, 5]])
+    x_rigid_w = property(lambda self: self._f("x_rigid_w"))
+    x_tip_w = property(lambda self: self._f("x_tip_w"))
+    push_w = property(lambda self: self._f("push_w"))
+    delta = property(lambda self: float(self.ps[0]["delta"]))
+    joint_limited = property(lambda self: bool(self.ps[0]["joint_limited"]))
+    reading_wrench = property(lambda self: np.array(self.ps[0]["sensor"]["out"]))
+    reading_saturated = property(lambda self: np.array(self.ps[0]["sensor"]["saturated"]) != 0.0)
 
 
 class Plant:
-    """The ZENOM's physics for the simulator. surface may be None (no contact)."""
+    """The ZENOM's physics for Python callers, from a run's parameters.
 
-    def __init__(
-        self,
-        arm: Arm,
-        mounting: Mounting,
-        surface: Surface | None,
-        tip: CompliantTip,
-        sensor: ForceSensorParams,
-        rov: Rov3Params,
-        nomad: NomadParams,
-        pushes: tuple[Push, ...],
-        dt: float,
-        joint_time_constant: float | None,
-    ) -> None:
-        self.arm, self.mounting, self.surface, self.tip = arm, mounting, surface, tip
-        self.sensor_params, self.rov, self.nomad_params = sensor, rov, nomad
-        self.pushes, self.dt, self.T_joint = pushes, dt, joint_time_constant
+    params: what :func:`uvms.sim.params.build_params` returns for a scenario (the parameter
+    record, the pushes, the sensor's noise table); build one with
+    :func:`uvms.sim.params.build_plant`. ``dt`` is the plant period (s), ``n`` the joints.
+    """
 
-    def _measure(self, q: np.ndarray, nomad: NomadState, t: float, state_sensor, first: bool):
-        """Contact, push and sensor at (q, pose, t); returns the pieces of a PlantState."""
-        M = self.mounting
-        T_bp, T_be = self.arm.fk_wrist(q), self.arm.fk(q)
-        R_wv_ = R_wv(float(nomad.eta[2]))
-        x_v = np.array([nomad.eta[0], nomad.eta[1], 0.0])
-        R_wb = R_wv_ @ M.R_vb
-        x_b_w = x_v + R_wv_ @ M.x_b_v
-        x_rigid = x_b_w + R_wb @ T_be[:3, 3]
-        x_p = x_b_w + R_wb @ T_bp[:3, 3]
-        R_wp = R_wb @ T_bp[:3, :3]
-        if self.surface is None:
-            tip_c = None
-            force_w, x_c = np.zeros(3), x_rigid
-        else:
-            tip_c = contact(self.tip, self.surface, x_rigid)
-            force_w, x_c = tip_c.force_w, tip_c.x_tip_w
-        push_w = push_force(self.pushes, t) if self.pushes else np.zeros(3)
-        wrench_p = contact_wrench_in_wrist(R_wp, x_p, force_w + push_w, x_c)
-        if first:
-            state_sensor = sensor_init(self.sensor_params, t, wrench_p)
-        reading, state_sensor = sensor_step(self.sensor_params, state_sensor, wrench_p, t)
-        R_vp = M.R_vb @ T_bp[:3, :3]
-        x_p_v = M.x_b_v + M.R_vb @ T_bp[:3, 3]
-        tau_E6 = wrench_on_vehicle(R_vp, x_p_v, reading.wrench[:3], reading.wrench[3:])
-        return x_rigid, tip_c, push_w, state_sensor, reading, tau_E6
+    def __init__(self, params) -> None:
+        self.p = one(params.p)
+        self.pushes = params.pushes
+        self.noise = params.noise
+        self.dt = float(params.p.d.dt)
+        self.n = int(params.p.d.q0.shape[0])
+        self._ps0 = one(init_plant_state(self.n))
+        self._kin0 = one(kin_kernels.init_kinematics())
+        self._kin_dtype = records.dtype_of(kin_kernels.Kinematics())
 
     def initial_state(self, q0: np.ndarray, eta0: np.ndarray) -> PlantState:
-        """At rest at q0 (rad) and eta0 (m, m, rad), sensor settled on the initial contact."""
-        nomad = NomadState(eta0, np.zeros(3))
-        q0 = np.array(q0, dtype=float)
-        x, tip_c, push_w, s, reading, tau_E6 = self._measure(q0, nomad, 0.0, None, True)
-        return PlantState(
-            q0, np.zeros(self.arm.n), nomad, np.zeros(3), s, reading,
-            planar_wrench(tau_E6), tau_E6, x, tip_c, push_w,
-        )  # fmt: skip
+        """At rest at q0 (n,) rad and eta0 (3,) (m, m, rad), sensor settled on the contact."""
+        st = PlantState(self._ps0.copy(), self._kin0.copy())
+        q0, eta0 = np.ascontiguousarray(q0, dtype=float), np.ascontiguousarray(eta0, dtype=float)
+        plant_init(st.ps, st.kin, self.p, self.pushes, self.noise, q0, eta0)
+        return st
 
     def step(self, st: PlantState, u: np.ndarray, tau: np.ndarray, t_next: float) -> PlantState:
-        """Advance by dt to time ``t_next`` with joint command u (n,) and ROV control tau (3,)."""
-        dt, arm = self.dt, self.arm
-        if self.T_joint is None:
-            q_dot = u
-        else:  # first-order inner velocity loop, exact for u held over dt
-            a = np.exp(-dt / self.T_joint)
-            q_dot = u + (st.q_dot - u) * a
-        q = st.q + q_dot * dt
-        q_c = np.clip(q, arm.q_min, arm.q_max)
-        limited = bool(np.any(q_c != q))
-        if limited:
-            q_dot = np.where(q_c != q, 0.0, q_dot)
-        tau_total = np.asarray(tau, dtype=float) + st.tau_E
-        nu = rk4_step(lambda x: rov3.nu_dot(self.rov, x, tau_total), st.nu, dt)
-        cmd = R_wv(float(st.nomad.eta[2])) @ nu  # fig. 3.5
-        nomad = nomad_step(self.nomad_params, st.nomad, cmd, dt)
-        x, tip_c, push_w, s, reading, tau_E6 = self._measure(q_c, nomad, t_next, st.sensor, False)
-        return PlantState(
-            q_c, q_dot, nomad, nu, s, reading, planar_wrench(tau_E6), tau_E6, x, tip_c,
-            push_w, limited,
-        )  # fmt: skip
+        """The state after dt, at time ``t_next`` (s), with joint command u (n,) rad/s and ROV
+        control tau (3,) (N, N, N m, frame v); ``st`` is not changed."""
+        new = st.copy()
+        plant_tick(new.ps, new.kin, self.p, self.pushes, self.noise,
+                   np.ascontiguousarray(u, dtype=float), np.ascontiguousarray(tau, dtype=float),
+                   float(t_next))  # fmt: skip
+        return new
+
+    def step_commanded(
+        self, st: PlantState, u: np.ndarray, nu: np.ndarray, t_next: float
+    ) -> PlantState:
+        """:meth:`step` with the Nomad following the commanded body velocity nu (3,) in v
+        (m/s, m/s, rad/s) instead of the ROV model (the runtime's plant); ``st`` unchanged."""
+        new = st.copy()
+        plant_tick_commanded(new.ps, new.kin, self.p, self.pushes, self.noise,
+                             np.ascontiguousarray(u, dtype=float),
+                             np.ascontiguousarray(nu, dtype=float), float(t_next))  # fmt: skip
+        return new

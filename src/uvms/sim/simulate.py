@@ -1,98 +1,96 @@
-"""Run a scenario: build the plant and controllers, step them on integer ticks, log.
+"""Run a scenario on the kernels: :func:`simulate`.
 
-The scheduler counts plant ticks k (t = k dt, no float drift). The vehicle controller runs
-when k is a multiple of its period in ticks (140 ms), the arm controller when k is a multiple
-of its own (7 ms), in that order, and each holds its output until its next update (Drake's
-periodic events). One log row is written at every arm tick, before the plant moves on.
+The closed loop is :func:`uvms.kernels.loop.run_ticks` (plant ticks k, t = k dt; the vehicle
+controller on its period, then the arm controller on its own, each holding its output; one
+log row per arm tick). ``engine="compiled"`` runs it compiled by numba; ``engine="python"``
+runs the very same functions as plain Python (:func:`uvms.kernels.jit.jit_disabled`), for
+stepping through a law in a debugger; ``"auto"`` is compiled.
+
+The arm is the scenario's (:func:`uvms.arms.select.arm_of_scenario`: the Zebra-Zero in
+closed form, or the serial chain of ``[arm] urdf``, run by :mod:`uvms.kernels.chain` in the
+same loop) unless ``arm=`` gives one. :func:`unsupported_option` names what the kernels do
+not have: an arm class other than :class:`~uvms.arms.ZebraZero` and
+:class:`~uvms.arms.UrdfArm`, or a chain of other than six joints; such a run is refused with
+a ValueError naming ``arm``, whatever the engine.
 """
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
-from typing import NamedTuple
 
 import numpy as np
 
-from uvms.arms import optimize_posture, zebra_zero
 from uvms.arms.base import Arm
-from uvms.contact import CompliantTip, Cylinder, ForceSensorParams, Plane, Push, Surface
-from uvms.control.arm import ArmController, ArmInputs
-from uvms.control.vehicle import VehicleController, VehicleInputs
-from uvms.frames import Mounting, pose_in_world, zenom_mounting
-from uvms.scenarios.schema import Q_STAR_DEG, Scenario, StabilitySpec, SurfaceSpec
-from uvms.sim.plant import Plant
-from uvms.sim.result import Log, Result
-from uvms.tasks import force_reference, task_from_spec
-from uvms.vehicles import NomadParams, Rov3Params
+from uvms.arms.select import arm_of_scenario
+from uvms.arms.urdf import UrdfArm
+from uvms.arms.zebra_zero import ZebraZero
+from uvms.faults import Fault, message
+from uvms.frames import Mounting, zenom_mounting
+from uvms.kernels import loop
+from uvms.kernels.jit import jit_disabled
+from uvms.scenarios.schema import Scenario
+from uvms.signals import SIGNALS
+from uvms.sim.params import (
+    build_params,
+    build_plant,
+    build_surface,
+    preferred_posture,
+    run_start,
+    sensor_params,
+)
+from uvms.sim.result import Result
 
-__all__ = ["simulate", "build_plant", "build_surface", "preferred_posture", "run_start"]
+__all__ = [
+    "ENGINES",
+    "simulate",
+    "unsupported_option",
+    "resolve_engine",
+    "build_plant",
+    "build_surface",
+    "preferred_posture",
+    "run_start",
+    "sensor_params",
+]
+
+ENGINES = ("auto", "compiled", "python")
 
 
-def build_surface(spec: SurfaceSpec) -> Plane | Cylinder | None:
-    """The surface object of a scenario's [surface] table (None for kind "none")."""
-    if spec.kind == "plane":
-        return Plane(spec.point, spec.normal)
-    if spec.kind == "cylinder":
-        return Cylinder(spec.point, spec.axis, spec.radius)
+def unsupported_option(s: Scenario, arm: Arm | None, mounting: Mounting | None) -> str | None:
+    """The first option of this run the kernels do not have, or None.
+
+    Kernels: the Zebra-Zero (any :class:`ZebraZeroParams`) in closed form, or a 6-joint
+    serial arm from URDF (:class:`UrdfArm`, the chain kernel), on any :class:`Mounting`, with
+    every option of the scenario (both laws, every orientation and control frame; the
+    decoupled law and the open-loop wrist need a spherical wrist, checked when the run's
+    parameters are built). Not: another arm class, a chain of another length.
+    """
+    if arm is not None and type(arm) not in (ZebraZero, UrdfArm):
+        return (
+            f"arm: {type(arm).__name__} (the kernels have the Zebra-Zero in closed form and "
+            "serial arms from URDF, uvms.arms.UrdfArm)"
+        )
+    if isinstance(arm, UrdfArm) and arm.n != 6:
+        return f"arm: a UrdfArm of {arm.n} joints (the loop runs 6-joint arms)"
+    if mounting is not None and type(mounting) is not Mounting:
+        return f"mounting: {type(mounting).__name__} (expected a uvms.frames.Mounting)"
     return None
 
 
-def preferred_posture(arm: Arm, posture: str) -> np.ndarray:
-    """q* (6,) rad: the thesis's (6.4), or the maximum of |det J_p| with q1 = 0 (6.2, 6.3)."""
-    q_thesis = np.radians(Q_STAR_DEG)
-    if posture == "thesis":
-        return q_thesis
-    q_opt, _ = optimize_posture(arm, free_joints=(1, 2), fixed={0: 0.0}, q0=q_thesis)
-    return np.asarray(q_opt)
+def resolve_engine(
+    engine: str, s: Scenario, arm: Arm | None = None, mounting: Mounting | None = None
+) -> str:
+    """ "compiled" or "python" for ``engine`` ("auto" is compiled).
 
-
-class RunStart(NamedTuple):
-    """A run's start: q0 (n,) rad, eta0 (3,) (m, m, rad), T_we0 (4, 4) the tool's pose in w,
-    the task (t -> Reference) anchored there, q_star (n,) rad the preferred posture."""
-
-    q0: np.ndarray
-    eta0: np.ndarray
-    T_we0: np.ndarray
-    task: Callable
-    q_star: np.ndarray
-
-
-def run_start(s: Scenario, arm: Arm, mounting: Mounting) -> RunStart:
-    """Check q0 against the arm (ValueError naming ``q0_deg``) and build the run's start."""
-    q0 = np.radians(np.array(s.q0_deg))
-    if q0.shape != (arm.n,):
-        raise ValueError(f"q0_deg: expected {arm.n} joints, got {q0.size}")
-    if not arm.within_limits(q0):
-        raise ValueError(f"q0_deg: {list(s.q0_deg)} is outside the joint limits")
-    eta0 = np.array([s.vehicle0[0], s.vehicle0[1], math.radians(s.vehicle0[2])])
-    T_we0 = pose_in_world(arm.fk(q0), eta0, mounting)
-    axis = (None, None) if s.surface.kind != "cylinder" else (s.surface.point, s.surface.axis)
-    task = task_from_spec(s.task, T_we0[:3, 3], T_we0[:3, :3], *axis)
-    return RunStart(q0, eta0, T_we0, task, preferred_posture(arm, s.vehicle.posture))
-
-
-def build_plant(s: Scenario, arm: Arm, mounting: Mounting, surface: Surface | None) -> Plant:
-    """The scenario's :class:`Plant` (joints, ROV emulation, Nomad, tip, sensor, pushes)."""
-    pushes = tuple(Push(p.t_start_s, p.duration_s, p.force_n, p.rise_s) for p in s.pushes)
-    return Plant(
-        arm, mounting, surface, CompliantTip(s.tip_stiffness), _sensor_params(s),
-        Rov3Params(s.rov.m, s.rov.d_lin, s.rov.d_quad),
-        NomadParams(s.nomad.tau_s, s.nomad.v_max, s.nomad.omega_max, s.nomad.a_max,
-                    s.nomad.alpha_max),
-        pushes, s.plant_dt_s,
-        s.arm.joint_time_constant_s if s.arm.joint_model == "first_order" else None,
-    )  # fmt: skip
-
-
-def _sensor_params(s: Scenario) -> ForceSensorParams:
-    sp = s.sensor
-    sat = [math.inf if v == 0 else v for v in sp.saturation]
-    return ForceSensorParams(
-        np.array(sp.bias), np.array(sp.noise_std), sp.time_constant_s, np.array(sat),
-        sp.sample_rate_hz, sp.seed,
-    )  # fmt: skip
+    Raises ValueError naming ``engine`` for an unknown name, or naming the option when the
+    run needs one the kernels lack (:func:`unsupported_option`), whatever the engine.
+    """
+    if engine not in ENGINES:
+        raise ValueError(f"engine: expected one of {', '.join(ENGINES)}, got {engine!r}")
+    reason = unsupported_option(s, arm, mounting)
+    if reason is not None:
+        raise ValueError(f"{reason}: not in the kernels yet (no engine runs it)")
+    return "python" if engine == "python" else "compiled"
 
 
 def simulate(
@@ -104,172 +102,81 @@ def simulate(
 ) -> Result:
     """Run ``scenario`` and return its :class:`Result` (one row per arm tick).
 
-    engine: "python" (this loop, the readable reference), "compiled" (the same loop in numba,
-    :mod:`uvms.sim.compiled`; ValueError naming the option it lacks) or "auto" (compiled
-    whenever :func:`uvms.sim.compiled.unsupported_option` finds nothing, else python).
-
+    engine: "auto"/"compiled" (the kernels compiled) or "python" (the same kernels with the
+    JIT off); ValueError naming ``engine`` for another name, naming ``arm`` for an arm the
+    kernels lack (:func:`unsupported_option`).
     progress: called with the fraction done (0..1) about every 1 % of the run.
-    arm, mounting: default the Zebra-Zero on the ZENOM (appendix D). The state is checked
+    arm: default the scenario's (:func:`uvms.arms.select.arm_of_scenario`: ``[arm] urdf``
+    or the Zebra-Zero; a ValueError names the ``arm.*`` key it does not accept); a given
+    :class:`ZebraZero` or :class:`UrdfArm` takes precedence over ``[arm] urdf``.
+    mounting: default the ZENOM's (appendix D). The state is checked
     after every plant step: a non-finite or absurd value (past ``scenario.stability``) stops
-    the run, ``stop_reason = "unstable at t = ... s: <the quantity>"``; a fault of the arm
-    controller (force limit, sensor, singularity, diverged law) stops it at that arm tick,
-    after logging it with u = 0. A stopped run's result is marked ``complete=False``.
+    the run (``Fault.DIVERGED``); a fault of the arm controller (force limit, sensor,
+    singularity, diverged law) stops it at that arm tick, after logging it with u = 0. A
+    stopped run's result is ``complete=False`` with its ``fault`` and ``stop_reason``.
     """
-    from uvms.sim.compiled import resolve_engine, simulate_compiled
-
-    if resolve_engine(engine, scenario, arm, mounting) == "compiled":
-        return simulate_compiled(scenario, progress, arm, mounting)  # type: ignore[arg-type]
-    s = scenario
-    arm = zebra_zero() if arm is None else arm
+    engine = resolve_engine(engine, scenario, arm, mounting)
+    if arm is None:
+        arm = arm_of_scenario(scenario)
+        resolve_engine(engine, scenario, arm, mounting)
     mounting = zenom_mounting() if mounting is None else mounting
-    dt = s.plant_dt_s
-    n_arm = round(s.arm.period_s / dt)
-    n_veh = round(s.vehicle.period_s / dt)
-    n_ticks = round(s.duration_s / dt)
-    surface = build_surface(s.surface)
-    q0, eta0, T_we0, task, q_star = run_start(s, arm, mounting)
-    plant = build_plant(s, arm, mounting, surface)
-    arm_ctl = ArmController(arm, mounting, s.arm, s.tip_stiffness)
-    veh_ctl = VehicleController(arm, mounting, s.vehicle, q_star)
-    arm_ctl.reset()
-    veh_ctl.reset()
+    if engine == "python":
+        with jit_disabled(), np.errstate(all="ignore"):
+            return _run(scenario, progress, arm, mounting)
+    return _run(scenario, progress, arm, mounting)
 
-    st = plant.initial_state(q0, eta0)
-    log = Log(n_ticks // n_arm + 1)
-    u = np.zeros(arm.n)
-    veh = None
-    counts = {"dls_ticks": 0, "joint_limited_ticks": 0, "sensor_saturated_ticks": 0}
-    limited_since_log = False
-    stop_reason = ""
-    every = max(1, n_ticks // 100)
-    bounds = _state_bounds(s.stability)
+
+def _one(rec: np.record) -> np.ndarray:
+    """The record array of one element holding a copy of ``rec`` (``a[0]`` is an
+    ``np.record`` with attribute access, also when the kernels run as Python)."""
+    a = np.zeros(1, rec.dtype)
+    a[0] = rec
+    return a.view(np.recarray)
+
+
+def _run(
+    scenario: Scenario,
+    progress: Callable[[float], None] | None,
+    arm: Arm,
+    mounting: Mounting,
+) -> Result:
+    k = build_params(scenario, arm, mounting)
+    st_a = _one(loop.init_sim_state(arm.n, scenario.vehicle.hysteresis))
+    p_a = _one(k.p)
+    log = np.full((k.rows, len(SIGNALS)), np.nan)
+    n_ticks = int(k.p.d.n_ticks)
+    args = (st_a, p_a, k.pushes, k.noise, log)
+    run = st_a[0].run  # a view: it follows the kernel's writes
     wall0 = time.perf_counter()
-    for k in range(n_ticks + 1):
-        t = k * dt
-        limited_since_log |= st.joint_limited
-        if k % n_veh == 0 or k % n_arm == 0:
-            ref = task(t)
-            wrench = np.asarray(st.reading.wrench)
-        if k % n_veh == 0:
-            veh = veh_ctl.step(VehicleInputs(st.nomad.eta, st.q, wrench, ref))
-        if k % n_arm == 0:
-            f_d, f_d_dot = force_reference(s.task.force_n, s.task.force_ramp_s, t)
-            normal = None
-            if surface is not None and s.arm.frame == "surface":
-                normal = surface.normal(surface.closest_point(st.x_rigid_w))
-            out = arm_ctl.step(
-                ArmInputs(st.q, st.nomad.eta, st.nomad.eta_dot, wrench, ref, f_d, f_d_dot, normal)
-            )
-            u = out.u
-            limited = out.limited or limited_since_log
-            limited_since_log = False
-            sat = bool(np.any(st.reading.saturated))
-            counts["dls_ticks"] += out.dls
-            counts["joint_limited_ticks"] += limited
-            counts["sensor_saturated_ticks"] += sat
-            _log_row(log, t, st, ref, out, veh, f_d, veh_ctl, sat, limited)
-            if out.fault:  # latched by the controller, which commanded u = 0
-                kind, _, what = out.fault.partition(": ")
-                stop_reason = f"{kind} at t = {t:.3f} s: {what}"
-                break
-        if k == n_ticks:
-            break
-        st = plant.step(st, u, veh.tau, (k + 1) * dt)
-        what = _diverged(st, veh.tau, bounds)
-        if what:
-            stop_reason = f"unstable at t = {(k + 1) * dt:.3f} s: {what}"
-            break
-        if progress is not None and (k + 1) % every == 0:
-            progress((k + 1) / n_ticks)
-    meta = {
-        "q_star_deg": np.degrees(q_star).tolist(),
-        "x_e0_w": T_we0[:3, 3].tolist(),
-        "w_star": veh_ctl.w_star,
-        "wall_time_s": time.perf_counter() - wall0,
-        "plant_ticks": n_ticks,
-        **counts,
-    }
-    data = log.data[: log.n]
-    return Result(s, data, log.names, meta, complete=not stop_reason, stop_reason=stop_reason)
-
-
-# the state checked every plant step: (what, unit, attribute of StabilitySpec or a bound)
-_CHECKED = (
-    ("joint angles q", "rad", 1e6),
-    ("joint rates q_dot", "rad/s", "max_speed"),
-    ("vehicle position (eta x, y)", "m", "max_distance_m"),
-    ("vehicle heading (eta yaw)", "rad", 1e6),
-    ("vehicle velocity eta_dot", "m/s, rad/s", "max_speed"),
-    ("emulated ROV velocity nu", "m/s, rad/s", "max_speed"),
-    ("tool position", "m", "max_distance_m"),
-    ("measured wrench", "N, N m", "max_force_n"),
-    ("contact wrench on the vehicle tau_E", "N, N m", "max_force_n"),
-    ("vehicle control tau", "N, N m", "max_force_n"),
-    ("contact force", "N", "max_force_n"),
-    ("push force", "N", "max_force_n"),
-)
-
-
-def _state_bounds(lim: StabilitySpec) -> tuple[float, ...]:
-    """The bound of each entry of :data:`_CHECKED`."""
-    return tuple(b if not isinstance(b, str) else getattr(lim, b) for _, _, b in _CHECKED)
-
-
-def _diverged(st, tau, bounds: tuple[float, ...]) -> str:
-    """Empty while every checked quantity is finite and within its bound, else which is not."""
-    eta = st.nomad.eta
-    force = np.zeros(3) if st.tip is None else st.tip.force_w
-    values = (
-        st.q, st.q_dot, eta[:2], eta[2:], st.nomad.eta_dot, st.nu, st.x_rigid_w,
-        st.reading.wrench, st.tau_E6, tau, force, st.push_w,
+    if progress is None:
+        loop.run_ticks(*args, n_ticks + 1)
+    else:
+        every = max(1, n_ticks // 100)
+        k_stop = every
+        while not loop.run_ticks(*args, k_stop):
+            progress(min(1.0, float(run.k) / n_ticks))
+            k_stop += every
+        if not run.stop:
+            progress(1.0)
+    wall = time.perf_counter() - wall0
+    rows = int(run.row)
+    fault = Fault(int(run.fault))
+    reason = message(
+        fault, float(run.t_stop), float(run.fault_value), scenario.arm, scenario.stability,
+        int(run.detail),
     )  # fmt: skip
-    sizes = [np.size(v) for v in values]
-    if np.all(np.abs(np.concatenate(values)) <= np.repeat(bounds, sizes)):  # False for NaN
-        return ""
-    peaks = [float(np.max(np.abs(v))) for v in values]
-    for (what, unit, key), peak, bound in zip(_CHECKED, peaks, bounds, strict=True):
-        if not math.isfinite(peak):
-            return f"{what} is not finite ({peak})"
-        if peak > bound:
-            limit = f"stability.{key}" if isinstance(key, str) else "the bound"
-            return f"{what} reached {peak:.3g} {unit} > {limit} = {bound:g}"
-    return ""
-
-
-def _log_row(log, t, st, ref, out, veh, f_d, veh_ctl, sat, limited) -> None:
-    tip = st.tip
-    ee = st.x_rigid_w if tip is None else tip.x_tip_w
-    wrench = st.reading.wrench
-    log.append(
-        {
-            "t": t,
-            "ee_x": ee,
-            "ee_ref_x": ref.x_w,
-            "force_x": wrench[:3],
-            "veh_x": st.nomad.eta,
-            "veh_ref_x": veh.eta_ref,
-            "q1": st.q,
-            "veh_force_x": st.tau_E6[:2],
-            "torque_x": wrench[3:],
-            "force_ref_z": -f_d,
-            "ep_x": out.e_x_r,
-            "ef_z": out.e_f_r[2],
-            "ori_err": out.ori_err,
-            "ee_rigid_x": st.x_rigid_w,
-            "penetration": 0.0 if tip is None else tip.delta,
-            "u1": out.u,
-            "veh_u": st.nu,
-            "veh_tau_x": veh.tau,
-            "veh_moment_z": st.tau_E6[5],
-            "push_x": st.push_w,
-            "manipulability": veh_ctl.manipulability(st.q),
-            "heading_offset": veh.mu,
-            "vehicle_moving": float(veh.moving),
-            "dls_active": float(out.dls),
-            "joint_limited": float(limited),
-            "sensor_saturated": float(sat),
-            "arm_cond": out.cond,
-            "speed_scale": out.speed_scale,
-            "wrench_held": float(out.wrench_held),
-        }
-    )
+    meta = {
+        "q_star_deg": np.degrees(k.q_star).tolist(),
+        "x_e0_w": np.asarray(k.x_e0_w).tolist(),
+        "w_star": float(k.w_star),
+        "wall_time_s": wall,
+        "plant_ticks": n_ticks,
+        "dls_ticks": int(run.n_dls),
+        "joint_limited_ticks": int(run.n_limited),
+        "sensor_saturated_ticks": int(run.n_saturated),
+    }
+    data = log if rows == log.shape[0] else log[:rows].copy()
+    return Result(
+        scenario, data, tuple(SIGNALS), meta, complete=fault == Fault.NONE,
+        stop_reason=reason, fault=fault,
+    )  # fmt: skip

@@ -126,6 +126,12 @@ def _scatter(fig, rows, definition, metric, y):
     fig.suptitle(f"{metric}: {int(ok.sum())} runs" + (f", {n_bad} without a value" * bool(n_bad)))
 
 
+def load_plotting() -> None:
+    """Import what :func:`plot_sweep` draws with (matplotlib, the Agg canvas), ahead of it."""
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
+
+
 def plot_sweep(
     rows: Sequence[Mapping[str, str]], definition: SweepDefinition, metric: str, path: Path
 ) -> Path:

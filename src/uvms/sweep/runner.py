@@ -1,26 +1,32 @@
 """A whole sweep: open the results, run what is not finished, draw the figure.
 
-:func:`run_sweep` is what ``uvms sweep`` calls; it is usable from Python as well.
+:func:`run_sweep` is what ``uvms sweep`` calls; it is usable from Python as well. The runs go
+to the workers in chunks (:class:`~uvms.sweep.chunks.ChunkSizer`); the rows of a chunk are
+committed to ``results.csv`` together when it ends.
 """
 
 from __future__ import annotations
 
+import itertools
 import sys
+import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
 
+from uvms.sweep.chunks import ChunkSizer
 from uvms.sweep.definition import RunSpec, SweepDefinition
-from uvms.sweep.executor import run_dask, run_local, run_serial
-from uvms.sweep.figure import plot_sweep
+from uvms.sweep.executor import run_dask, run_local, run_serial, start_method, start_pool
+from uvms.sweep.figure import load_plotting, plot_sweep
 from uvms.sweep.metrics import METRICS
 from uvms.sweep.progress import SweepProgress
 from uvms.sweep.store import ResultsStore
-from uvms.sweep.worker import simulate_kwargs
+from uvms.sweep.worker import warm_up
 
-__all__ = ["SweepSummary", "make_payload", "run_sweep"]
+__all__ = ["SweepSummary", "make_task", "run_sweep"]
 
 
 @dataclass(frozen=True)
@@ -36,16 +42,22 @@ class SweepSummary:
     figure_path: Path | None
 
 
-def make_payload(
-    definition: SweepDefinition, spec: RunSpec, engine: str | None, signals_dir: Path | None
+def make_task(
+    definition: SweepDefinition,
+    specs: Sequence[RunSpec],
+    engine: str | None,
+    signals_dir: Path | None,
 ) -> dict[str, Any]:
-    """What a worker gets for one run: strings only (the base TOML, the overrides)."""
+    """What a worker gets for a chunk of runs: strings and lists of strings only.
+
+    The base TOML once, the engine, the ``--keep-signals`` folder (``signals_dir/ID/``) and
+    each run's id and overrides (see :func:`uvms.sweep.worker.run_chunk`).
+    """
     return {
-        "run_id": spec.run_id,
         "scenario_toml": definition.scenario_toml,
-        "overrides": list(spec.overrides),
         "engine": engine,
         "signals_dir": None if signals_dir is None else str(signals_dir),
+        "runs": [[spec.run_id, list(spec.overrides)] for spec in specs],
     }
 
 
@@ -66,49 +78,105 @@ def run_sweep(
 
     workers: 1 runs in this process, more on a local process pool; scheduler: a Dask
     scheduler's address (then ``workers`` is unused). engine: passed to :func:`uvms.simulate`
-    where it takes one (None: its default). Raises ``ValueError`` for a bad definition or
-    engine and :class:`~uvms.sweep.store.SweepMismatch` for a directory of another sweep.
+    (one of ``uvms.sim.ENGINES``; None: its default). Raises ``ValueError`` for a bad
+    definition or engine and :class:`~uvms.sweep.store.SweepMismatch` for a directory of
+    another sweep. With ``workers`` > 1 the worker processes are started once the definition
+    is checked: forked (Linux) from this process once it has imported the simulator and
+    loaded its kernels, or spawned, importing the simulator while this process goes on.
     """
     stream = sys.stderr if stream is None else stream
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"--workers: expected an integer >= 1, got {workers!r}")
     if metric not in METRICS:
         raise ValueError(f"--metric {metric!r}: unknown (known: {', '.join(METRICS)})")
-    simulate_kwargs(engine)  # an engine this uvms lacks is refused before any run
-    definition.check()
     t0 = time.perf_counter()
-    with ResultsStore(Path(out_dir), definition, command, force) as store:
+    definition.check()
+    local = scheduler is None and workers > 1
+    fork = local and start_method() == "fork"
+    if not local or fork:
+        _check_engine(engine)
+    if fork:
+        warm_up(definition.scenario_toml, engine)  # the forked workers inherit it
+    pool = start_pool(workers) if local else None
+    try:
+        if local and not fork:  # while the spawned workers import the simulator
+            _check_engine(engine)
+        return _run(
+            definition, Path(out_dir), pool, workers, scheduler, engine, keep_signals, metric,
+            force, command, stream, t0,
+        )  # fmt: skip
+    finally:
+        if pool is not None:  # idempotent: run_local has shut it down unless refused before
+            pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _check_engine(engine: str | None) -> None:
+    """Refuse an engine :func:`uvms.simulate` does not know, before any run."""
+    if engine is not None:
+        from uvms.sim import ENGINES
+
+        if engine not in ENGINES:
+            raise ValueError(f"--engine {engine!r}: expected one of {', '.join(ENGINES)}")
+
+
+def _run(  # run_sweep, once the workers are starting
+    definition: SweepDefinition,
+    out_dir: Path,
+    pool: ProcessPoolExecutor | None,
+    workers: int,
+    scheduler: str | None,
+    engine: str | None,
+    keep_signals: bool,
+    metric: str,
+    force: bool,
+    command: str,
+    stream: TextIO,
+    t0: float,
+) -> SweepSummary:
+    plotting = threading.Thread(target=load_plotting, daemon=True)
+    plotting.start()  # matplotlib's import, while the runs run
+    with ResultsStore(out_dir, definition, command, force) as store:
         done = store.done_ids()
         progress = SweepProgress(definition.n_runs, len(done), stream)
         values: dict[str, dict[str, Any]] = {}  # only the runs in flight
+        sizer = ChunkSizer(2 * workers)
+        signals = store.runs_dir if keep_signals else None
 
-        def payloads() -> Iterator[dict[str, Any]]:
-            for spec in definition.runs():
-                if spec.run_id in done:
-                    continue
-                values[spec.run_id] = spec.values
-                signals = store.signals_dir(spec.run_id) if keep_signals else None
-                yield make_payload(definition, spec, engine, signals)
+        def tasks(slots: int) -> Iterator[dict[str, Any]]:
+            sizer.slots = slots
+            left = definition.n_runs - len(done)
+            specs = (spec for spec in definition.runs() if spec.run_id not in done)
+            while left > 0:
+                chunk = list(itertools.islice(specs, sizer.size(left)))
+                if not chunk:
+                    return
+                left -= len(chunk)
+                for spec in chunk:
+                    values[spec.run_id] = spec.values
+                yield make_task(definition, chunk, engine, signals)
 
-        def on_answer(answer: dict[str, Any]) -> None:
-            store.append(values.pop(answer["run_id"]), answer)
-            progress.update(answer["status"])
+        def on_answers(answers: list[dict[str, Any]]) -> None:
+            store.commit([(values.pop(a["run_id"]), a) for a in answers])
+            for a in answers:
+                sizer.observe(a.get("wall_s"))
+                progress.update(a["status"])
 
         progress.start()
         try:
             if scheduler:
-                run_dask(payloads(), scheduler, on_answer)
+                run_dask(tasks, scheduler, on_answers)
             elif workers == 1:
-                run_serial(payloads(), on_answer)
+                run_serial(tasks, on_answers)
             else:
-                run_local(payloads(), workers, on_answer)
+                run_local(tasks, workers, on_answers, pool)
         finally:
             progress.close()
         rows = store.rows()
     counts = {"ok": 0, "failed": 0, "unstable": 0}
     for r in rows:
         counts[r["status"]] = counts.get(r["status"], 0) + 1
-    figure = plot_sweep(rows, definition, metric, Path(out_dir) / "sweep.png") if rows else None
+    plotting.join()
+    figure = plot_sweep(rows, definition, metric, out_dir / "sweep.png") if rows else None
     return SweepSummary(
         definition.n_runs, len(done), sum(progress.counts.values()), counts,
         time.perf_counter() - t0, store.csv_path, figure,

@@ -1,7 +1,8 @@
 """The results of a sweep on disk: ``DIR/sweep.json`` (the definition) and ``DIR/results.csv``.
 
-``results.csv`` has one row per finished run, appended and flushed as each run ends, so that an
-interrupted sweep keeps every finished run. A row counts as finished when its ``sweep`` column
+``results.csv`` has one row per finished run; the rows of a chunk of runs are appended in one
+write as the chunk ends (:meth:`ResultsStore.commit`), so that an interrupted sweep keeps every
+finished chunk. A row counts as finished when its ``sweep`` column
 holds the definition's digest (first 16 hex digits) and its ``run_id`` is one of the sweep's;
 a torn last line (a crash while writing) is cut off on opening. A directory that holds another
 definition is refused (:class:`SweepMismatch`) unless ``force``, which starts it afresh.
@@ -10,8 +11,10 @@ definition is refused (:class:`SweepMismatch`) unless ``force``, which starts it
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
+import os
 import shutil
 from collections.abc import Iterator, Mapping, Sequence
 from datetime import UTC, datetime
@@ -93,7 +96,7 @@ class ResultsStore:
         else:
             with self.csv_path.open("w", newline="") as f:
                 csv.writer(f).writerow(self.columns)
-        self._file = None
+        self._fd: int | None = None
 
     def _check(self, force: bool) -> None:
         old = None
@@ -158,26 +161,42 @@ class ResultsStore:
         return self.runs_dir / run_id
 
     def append(self, values: Mapping[str, Any], answer: Mapping[str, Any]) -> None:
-        """Write one run's row (its parameter ``values`` and the worker's ``answer``), flushed."""
-        row = {**values, **answer.get("metrics", {})}
-        row.update(
-            run_id=answer["run_id"],
-            sweep=self.key,
-            status=answer["status"],
-            error=answer.get("error", ""),
-            wall_s=answer.get("wall_s"),
-            worker=answer.get("worker", ""),
-        )
-        if self._file is None:
-            self._file = self.csv_path.open("a", newline="")
-            self._writer = csv.writer(self._file)
-        self._writer.writerow([_fmt(row.get(c)) for c in self.columns])
-        self._file.flush()
+        """Write one run's row (its parameter ``values`` and the worker's ``answer``)."""
+        self.commit([(values, answer)])
+
+    def commit(self, runs: Sequence[tuple[Mapping[str, Any], Mapping[str, Any]]]) -> None:
+        """Write the rows of a chunk of runs, each (parameter ``values``, worker's ``answer``).
+
+        The rows go to the file in one unbuffered write: an interrupted sweep keeps every
+        committed chunk; a crash in the middle of the write leaves at most a torn last line,
+        cut off (and its run run again) on opening.
+        """
+        buf = io.StringIO()
+        writer = csv.writer(buf)
+        for values, answer in runs:
+            row = {**values, **answer.get("metrics", {})}
+            row.update(
+                run_id=answer["run_id"],
+                sweep=self.key,
+                status=answer["status"],
+                error=answer.get("error", ""),
+                wall_s=answer.get("wall_s"),
+                worker=answer.get("worker", ""),
+            )
+            writer.writerow([_fmt(row.get(c)) for c in self.columns])
+        data = buf.getvalue().encode()
+        if not data:
+            return
+        if self._fd is None:
+            self._fd = os.open(self.csv_path, os.O_WRONLY | os.O_APPEND)
+        view = memoryview(data)
+        while view:
+            view = view[os.write(self._fd, view) :]
 
     def close(self) -> None:
-        if self._file is not None:
-            self._file.close()
-            self._file = None
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
 
     def __enter__(self) -> ResultsStore:
         return self

@@ -15,15 +15,7 @@ from uvms.vehicles.integrate import (
     rk4_stable_dt_rov6,
     rk4_step,
 )
-from uvms.vehicles.nomad import (
-    NomadParams,
-    NomadState,
-    nomad_acceleration,
-    nomad_state_dot,
-    nomad_step,
-    rov_emulation_command,
-    saturate_command,
-)
+from uvms.vehicles.nomad import NomadParams, NomadState, nomad_step, rov_emulation_command
 from uvms.vehicles.rov3 import Rov3Params
 from uvms.vehicles.rov6 import Rov6Params, rigid_body_mass_matrix
 
@@ -37,11 +29,8 @@ __all__ = [
     "rigid_body_mass_matrix",
     "NomadParams",
     "NomadState",
-    "nomad_acceleration",
-    "nomad_state_dot",
     "nomad_step",
     "rov_emulation_command",
-    "saturate_command",
     "RK4_REAL_AXIS_LIMIT",
     "rk4_amplification",
     "rk4_stable_dt",

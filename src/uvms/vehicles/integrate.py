@@ -131,6 +131,6 @@ def rk4_stable_dt_rov6(p: Rov6Params, nu_max: object) -> float:
 def rk4_stable_dt_nomad(params: NomadParams) -> float:
     """RK4 step limit (s) of the Nomad's velocity lag integrated as an ODE: ``2.7853 tau_s``.
 
-    Only for :func:`uvms.vehicles.nomad.nomad_state_dot` under RK4; ``nomad_step`` is exact.
+    Only for the lag of fig. 3.4 written as an ODE under RK4; ``nomad_step`` is exact.
     """
     return RK4_REAL_AXIS_LIMIT * params.tau_s

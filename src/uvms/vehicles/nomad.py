@@ -13,25 +13,24 @@ translational limits act on the norm of the planar vector (the base is holonomic
 rotational ones on phi_dot. With the command held over a step, ``w`` moves on the straight
 segment towards the saturated command, at the limited rate ``a_max`` while the lag would ask for
 more and then exponentially; :func:`nomad_step` integrates this exactly (no step-size limit).
+
+The model is written once, in the kernel :func:`uvms.kernels.nomad.nomad_step` (saturation,
+the exact lagged step); :func:`nomad_step` here is its wrapper for NumPy callers, and
+:func:`rov_emulation_command` the command of fig. 3.5 by :func:`uvms.kernels.linalg.mv`.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from uvms import _validate
+from uvms.kernels import linalg, records
+from uvms.kernels import nomad as nomad_kernels
 
-__all__ = [
-    "NomadParams",
-    "NomadState",
-    "saturate_command",
-    "nomad_acceleration",
-    "nomad_state_dot",
-    "nomad_step",
-    "rov_emulation_command",
-]
+__all__ = ["NomadParams", "NomadState", "nomad_step", "rov_emulation_command"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,6 +55,7 @@ class NomadParams:
     def __post_init__(self) -> None:
         for name in ("tau_s", "v_max", "omega_max", "a_max", "alpha_max"):
             object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
+        object.__setattr__(self, "_record", records.record(self))  # the kernels' record
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,67 +74,6 @@ class NomadState:
         object.__setattr__(self, "eta_dot", _validate.vector("eta_dot", self.eta_dot, 3))
 
 
-def saturate_command(params: NomadParams, cmd_w: np.ndarray) -> np.ndarray:
-    """Command after the speed limits: planar part scaled to norm <= v_max, yaw rate clipped.
-
-    cmd_w: (3,) world velocity command (m/s, m/s, rad/s). Returns (3,).
-    """
-    cmd = np.array(cmd_w, dtype=float)
-    speed = float(np.hypot(cmd[0], cmd[1]))
-    if speed > params.v_max:
-        cmd[:2] *= params.v_max / speed
-    cmd[2] = np.clip(cmd[2], -params.omega_max, params.omega_max)
-    return cmd
-
-
-def nomad_acceleration(params: NomadParams, eta_dot: np.ndarray, cmd_w: np.ndarray) -> np.ndarray:
-    """Acceleration of the velocity loop, ``sat_a((sat_v(cmd_w) - eta_dot) / tau_s)`` (fig. 3.4).
-
-    eta_dot: (3,) actual world velocity; cmd_w: (3,) command (m/s, m/s, rad/s).
-    Returns (3,) (m/s^2, m/s^2, rad/s^2), planar norm <= a_max and |yaw part| <= alpha_max.
-    """
-    acc = (saturate_command(params, cmd_w) - np.asarray(eta_dot, dtype=float)) / params.tau_s
-    norm = float(np.hypot(acc[0], acc[1]))
-    if norm > params.a_max:
-        acc[:2] *= params.a_max / norm
-    acc[2] = np.clip(acc[2], -params.alpha_max, params.alpha_max)
-    return acc
-
-
-def nomad_state_dot(x: np.ndarray, params: NomadParams, cmd_w: np.ndarray) -> np.ndarray:
-    """Right-hand side for a generic integrator, state ``x = (eta, eta_dot)`` (6,).
-
-    Returns (6,) ``(eta_dot, nomad_acceleration(...))``. With RK4 keep dt <= 2.785 tau_s
-    (:func:`uvms.vehicles.integrate.rk4_stable_dt_nomad`); :func:`nomad_step` needs no limit.
-    """
-    x = np.asarray(x, dtype=float)
-    return np.concatenate((x[3:], nomad_acceleration(params, x[3:], cmd_w)))
-
-
-def _lag_exact(
-    w0: np.ndarray, c: np.ndarray, tau: float, a_max: float, dt: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Exact step of ``w_dot = sat_a((c - w) / tau)`` over dt: (new w, integral of w)."""
-    diff = c - w0
-    e0 = float(np.linalg.norm(diff))
-    if e0 == 0.0:
-        return c.copy(), c * dt
-    d = diff / e0
-    # The error e = |c - w| shrinks along d: at rate a_max while e > a_max tau, then e' = -e/tau.
-    e_knee = a_max * tau
-    integral, rest, e_start = 0.0, dt, e0
-    if e0 > e_knee:
-        t1 = (e0 - e_knee) / a_max
-        if dt <= t1:
-            e1 = e0 - a_max * dt
-            return c - e1 * d, c * dt - (e0 * dt - 0.5 * a_max * dt * dt) * d
-        integral = e0 * t1 - 0.5 * a_max * t1 * t1
-        rest, e_start = dt - t1, e_knee
-    e_end = e_start * np.exp(-rest / tau)
-    integral += e_start * tau * -np.expm1(-rest / tau)
-    return c - e_end * d, c * dt - integral * d
-
-
 def nomad_step(params: NomadParams, state: NomadState, cmd_w: np.ndarray, dt: float) -> NomadState:
     """Advance the Nomad by dt (s) with the command held constant (zero-order hold), exactly.
 
@@ -147,14 +86,12 @@ def nomad_step(params: NomadParams, state: NomadState, cmd_w: np.ndarray, dt: fl
     :func:`rov_emulation_command`. Returns the new :class:`NomadState`.
     """
     dt = _validate.positive("dt", dt)
-    c = saturate_command(params, _validate.vector("cmd_w", cmd_w, 3))
-    w0 = state.eta_dot
-    w_lin, dx_lin = _lag_exact(w0[:2], c[:2], params.tau_s, params.a_max, dt)
-    w_ang, dx_ang = _lag_exact(w0[2:], c[2:], params.tau_s, params.alpha_max, dt)
-    return NomadState(
-        eta=state.eta + np.concatenate((dx_lin, dx_ang)),
-        eta_dot=np.concatenate((w_lin, w_ang)),
-    )
+    c = _validate.vector("cmd_w", cmd_w, 3)
+    eta, eta_dot = np.array(state.eta, dtype=float), np.array(state.eta_dot, dtype=float)
+    x = -dt / params.tau_s
+    nomad_kernels.nomad_step(params._record, eta, eta_dot, (float(c[0]), float(c[1]),
+                             float(c[2])), dt, math.exp(x), math.expm1(x))  # fmt: skip
+    return NomadState(eta=eta, eta_dot=eta_dot)
 
 
 def rov_emulation_command(R_wv: np.ndarray, nu: np.ndarray) -> np.ndarray:
@@ -168,4 +105,6 @@ def rov_emulation_command(R_wv: np.ndarray, nu: np.ndarray) -> np.ndarray:
     R_wv = _validate.matrix("R_wv", R_wv, (3, 3))
     if not (np.allclose(R_wv[2], [0.0, 0.0, 1.0]) and np.allclose(R_wv[:, 2], [0.0, 0.0, 1.0])):
         raise ValueError("R_wv: must be a rotation about z (z_v parallel to z_w), as in (D.1)")
-    return R_wv @ _validate.vector("nu", nu, 3)
+    nu = _validate.vector("nu", nu, 3)
+    R = tuple(float(v) for v in R_wv.reshape(9))
+    return np.array(linalg.mv(R, (float(nu[0]), float(nu[1]), float(nu[2]))))

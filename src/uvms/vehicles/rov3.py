@@ -9,6 +9,11 @@ The vehicle moves in the plane of its frame v, with body velocity ``nu = (u, v, 
 with ``M = diag(m1, m2, m6)`` (3.13), ``C(nu)`` of (3.12) and ``D(nu) = diag(d_lin + d_quad |nu|)``
 (3.14). Every function here takes the total generalised force ``tau`` (N, N, N m, in frame v):
 the caller adds the contact term ``tau_E`` of (3.8) into it.
+
+The model itself is written once, in the kernel :func:`uvms.kernels.rov.nu_dot` (and its RK4
+step :func:`uvms.kernels.rov.rk4_nu`); :func:`nu_dot` here is its wrapper for NumPy callers.
+:func:`steady_velocity` and :func:`kinetic_energy` are analyses of the model (its equilibrium
+and its energy), not the model.
 """
 
 from __future__ import annotations
@@ -18,16 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from uvms import _validate
+from uvms.kernels import records
+from uvms.kernels import rov as rov_kernels
 
-__all__ = [
-    "Rov3Params",
-    "mass_matrix",
-    "coriolis_matrix",
-    "damping_matrix",
-    "nu_dot",
-    "steady_velocity",
-    "kinetic_energy",
-]
+__all__ = ["Rov3Params", "nu_dot", "steady_velocity", "kinetic_energy"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,44 +56,22 @@ class Rov3Params:
         object.__setattr__(self, "m", m)
         object.__setattr__(self, "d_lin", d_lin)
         object.__setattr__(self, "d_quad", d_quad)
-
-
-def mass_matrix(p: Rov3Params) -> np.ndarray:
-    """Inertia matrix ``M = diag(m1, m2, m6)`` (kg, kg, kg m^2), Eq. (3.13). Returns (3, 3)."""
-    return np.diag(p.m)
-
-
-def coriolis_matrix(p: Rov3Params, nu: np.ndarray) -> np.ndarray:
-    """Coriolis and centripetal matrix ``C(nu)`` of Eq. (3.12), skew-symmetric (3.4b).
-
-    nu: (3,) body velocity ``(u, v, r)`` in frame v (m/s, m/s, rad/s).
-    Returns (3, 3) ``[[0, 0, -m2 v], [0, 0, m1 u], [m2 v, -m1 u, 0]]``.
-    """
-    u, v, _r = np.asarray(nu, dtype=float)
-    m1, m2, _m6 = p.m
-    return np.array([[0.0, 0.0, -m2 * v], [0.0, 0.0, m1 * u], [m2 * v, -m1 * u, 0.0]])
-
-
-def damping_matrix(p: Rov3Params, nu: np.ndarray) -> np.ndarray:
-    """Hydrodynamic damping ``D(nu) = diag(d̄_i + d_i |nu_i|)``, Eq. (3.14). Returns (3, 3).
-
-    nu: (3,) body velocity ``(u, v, r)`` in frame v (m/s, m/s, rad/s).
-    """
-    return np.diag(p.d_lin + p.d_quad * np.abs(np.asarray(nu, dtype=float)))
+        # the kernels' record of these parameters (fields m, d_lin, d_quad), built once
+        object.__setattr__(self, "_record", records.record(self))
 
 
 def nu_dot(p: Rov3Params, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """Body acceleration from ``M nu_dot + C(nu) nu + D(nu) nu = tau``, Eq. (3.8) with g = 0.
+    """Body acceleration from ``M nu_dot + C(nu) nu + D(nu) nu = tau``, Eq. (3.8) with g = 0,
+    by the kernel :func:`uvms.kernels.rov.nu_dot`.
 
     nu: (3,) body velocity ``(u, v, r)`` in frame v (m/s, m/s, rad/s).
     tau: (3,) total force and torque in frame v (N, N, N m): control ``tau`` plus the contact
         term ``tau_E`` of (3.8), added by the caller.
     Returns (3,) ``nu_dot`` (m/s^2, m/s^2, rad/s^2).
     """
-    nu = np.asarray(nu, dtype=float)
-    tau = np.asarray(tau, dtype=float)
-    rhs = tau - coriolis_matrix(p, nu) @ nu - (p.d_lin + p.d_quad * np.abs(nu)) * nu
-    return rhs / p.m
+    u, v, r = (float(x) for x in np.asarray(nu, dtype=float).reshape(3))
+    t0, t1, t2 = (float(x) for x in np.asarray(tau, dtype=float).reshape(3))
+    return np.array(rov_kernels.nu_dot(p._record, (u, v, r), (t0, t1, t2)))
 
 
 def steady_velocity(p: Rov3Params, tau: np.ndarray) -> np.ndarray:

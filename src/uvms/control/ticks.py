@@ -1,0 +1,158 @@
+"""One compiled call per controller tick for Python callers: the runtime nodes and the public
+controller classes. No law is written here: each entry point only calls, in order, the kernels
+of :mod:`uvms.kernels` that hold the laws.
+
+Why: a numba call from Python that passes a record (``np.record``) spends about 17 us typing
+it, one that passes a structured array about 0.5 us. So the records (parameters ``p``,
+states, the tick's :class:`uvms.kernels.kinematics.Kinematics`) travel here as structured
+arrays of one element, ``a[0]`` the record (see :func:`one`), and the kernels get the record.
+
+The entry points are compiled by :func:`entry`: as the kernels (numba, cached on disk), but
+holding the GIL. In a runtime node the transport's threads wait for the GIL; a call that
+released it would hand it to them and wait to get it back (in ``uvms up`` line-contact on a
+2-core machine this doubled the arm's compute p99). The kernels they call are compiled into
+them, so nothing else changes; :func:`uvms.kernels.jit.jit_disabled` runs them as Python
+too.
+
+Entry points (arrays float64; ``p``: the run's parameters, from
+:func:`uvms.sim.params.build_params` or :func:`uvms.control.params.controller_params`):
+
+- ``reference_at(p, t, out)``: the task's reference and the force reference at t (s):
+  ``out`` (20,) gets x_w (3, m), x_dot_w (3, m/s), R_we (9, row-major), omega_w (3, rad/s),
+  f_d (N), f_d_dot (N/s), all in w (:func:`uvms.kernels.tasks.task_reference`,
+  :func:`~uvms.kernels.tasks.force_reference`).
+- ``kinematics(kin, p, q, eta)``: the tick's poses and Jacobians at q (n,) rad, eta (3,)
+  (:func:`~uvms.kernels.kinematics.arm_pose`, :func:`~uvms.kernels.kinematics.arm_jacobians`).
+- ``arm_tick(st, p, kin, q, eta_dot, w, ref, normal_w, has_normal, out, R_wr)``:
+  :func:`uvms.kernels.arm.arm_step_full` on the ArmState ``st`` (in place) at the kinematics
+  ``kin`` (of ``kinematics`` at the same q), with the reference ``ref`` (20,) as
+  ``reference_at`` writes it; w (6,) the sensor frame (p); normal_w (3,) the surface's outward
+  normal near the tool (w) when has_normal (for ``arm.frame = "surface"``). ``out`` (10,)
+  gets e_x_r (3, m, frame r), e_f_z (N), ori_err (rad), dls, limited (0/1), cond,
+  speed_scale; the control frame used goes to ``R_wr`` (9,).
+- ``vehicle_tick(st, p, kin, eta, w, ref)``: :func:`uvms.kernels.vehicle.vehicle_step` on
+  the VehicleState ``st`` (in place), at the tick's kinematics (``kinematics``: R_vp and the
+  manipulability w at the joints).
+- ``rov_emulation(p, kin, nu, tau, w, steps, n_mean, dt, nu_sum)``: the emulated ROV of the
+  vehicle node (fig. 3.5): ``steps`` RK4 steps of dt of (3.8) (:func:`uvms.kernels.rov.rk4_nu`)
+  under ``tau`` (3,) plus the reading w (6,) carried to the vehicle (4.51,
+  :func:`uvms.kernels.reaction.tau_e`, at the kinematics ``kin``); nu (3,) in place, the nu
+  after each of the last ``n_mean`` steps added into nu_sum (3,).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uvms.kernels.arm import arm_step_full
+from uvms.kernels.jit import kernel
+from uvms.kernels.kinematics import arm_jacobians, arm_pose, mat9, vec3
+from uvms.kernels.reaction import tau_e
+from uvms.kernels.rov import rk4_nu
+from uvms.kernels.tasks import force_reference, task_reference
+from uvms.kernels.vehicle import vehicle_step
+
+__all__ = [
+    "entry",
+    "one",
+    "REF_SIZE",
+    "ARM_OUT_SIZE",
+    "reference_at",
+    "kinematics",
+    "arm_tick",
+    "vehicle_tick",
+    "rov_emulation",
+]
+
+REF_SIZE = 20
+ARM_OUT_SIZE = 10
+
+
+def entry(fn):
+    """Compile an entry point: a kernel (:func:`uvms.kernels.jit.kernel`) holding the GIL."""
+    return kernel(fn, release_gil=False)
+
+
+def one(rec) -> np.ndarray:
+    """The structured array of one element holding the record ``rec`` (a copy); a plain
+    structured ndarray (elements ``np.void``, not ``np.record``: fast to index)."""
+    a = np.zeros(1, np.dtype((np.void, rec.dtype)))
+    a[0] = rec
+    return a
+
+
+@entry
+def reference_at(p_a, t, out):
+    """The task's and the force's reference at t, into out (see the module docstring)."""
+    p = p_a[0]
+    d = p.d
+    x, x_dot, R, omega = task_reference(
+        p.task, vec3(d.x0), mat9(d.R0), vec3(d.circle_point), vec3(d.circle_axis),
+        d.circle_angle, t,
+    )  # fmt: skip
+    f_d, f_d_dot = force_reference(p.task.force_n, p.task.force_ramp_s, t)
+    for i in range(3):
+        out[i] = x[i]
+        out[3 + i] = x_dot[i]
+        out[15 + i] = omega[i]
+    for i in range(9):
+        out[6 + i] = R[i]
+    out[18] = f_d
+    out[19] = f_d_dot
+
+
+@entry
+def kinematics(kin_a, p_a, q, eta):
+    """The tick's kinematics at q, eta into kin_a[0] (poses, then the Jacobians), for the arm
+    of p (the Zebra-Zero in closed form or a serial chain, by ``p.d.arm_kind``)."""
+    p = p_a[0]
+    kin = kin_a[0]
+    arm_pose(kin, p, q, eta)
+    arm_jacobians(kin, p, q)
+
+
+@entry
+def arm_tick(st_a, p_a, kin_a, q, eta_dot, w, ref, normal_w, has_normal, out, R_wr_out):
+    """:func:`uvms.kernels.arm.arm_step_full` on st_a[0] (see the module docstring)."""
+    e_x_r, e_f_z, ori, dls, limited, cond, scale, R_wr = arm_step_full(
+        st_a[0], p_a[0], kin_a[0], q, (eta_dot[0], eta_dot[1], eta_dot[2]),
+        (w[0], w[1], w[2], w[3], w[4], w[5]), (ref[0], ref[1], ref[2]),
+        (ref[3], ref[4], ref[5]), mat9(ref[6:15]), (ref[15], ref[16], ref[17]), ref[18],
+        ref[19], (normal_w[0], normal_w[1], normal_w[2]), has_normal,
+    )  # fmt: skip
+    for i in range(3):
+        out[i] = e_x_r[i]
+    out[3] = e_f_z
+    out[4] = ori
+    out[5] = 1.0 if dls else 0.0
+    out[6] = 1.0 if limited else 0.0
+    out[7] = cond
+    out[8] = scale
+    out[9] = 0.0
+    for i in range(9):
+        R_wr_out[i] = R_wr[i]
+
+
+@entry
+def vehicle_tick(st_a, p_a, kin_a, eta, w, ref):
+    """:func:`uvms.kernels.vehicle.vehicle_step` on st_a[0] at the kinematics kin_a[0]."""
+    vehicle_step(st_a[0], p_a[0], kin_a[0], eta, (w[0], w[1], w[2], w[3], w[4], w[5]),
+                 (ref[0], ref[1], ref[2]), mat9(ref[6:15]))  # fmt: skip
+
+
+@entry
+def rov_emulation(p_a, kin_a, nu, tau, w, steps, n_mean, dt, nu_sum):
+    """``steps`` RK4 steps of the emulated ROV under tau + tau_E (see the module docstring);
+    the nu of the last ``n_mean`` steps summed into nu_sum."""
+    p = p_a[0]
+    kin = kin_a[0]
+    f_v, m_v = tau_e(mat9(kin.R_vp), vec3(kin.x_p_v), (w[0], w[1], w[2], w[3], w[4], w[5]))
+    tau_all = (tau[0] + f_v[0], tau[1] + f_v[1], tau[2] + m_v[2])  # control + contact (4.51)
+    v = (nu[0], nu[1], nu[2])
+    for i in range(steps):
+        v = rk4_nu(p.rov, v, tau_all, dt)
+        if i >= steps - n_mean:
+            nu_sum[0] += v[0]
+            nu_sum[1] += v[1]
+            nu_sum[2] += v[2]
+    nu[0], nu[1], nu[2] = v

@@ -1,0 +1,39 @@
+"""What the vehicle controller reads and returns (:class:`uvms.control.VehicleController`)."""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from uvms.kernels.orientation import wrap_angle
+from uvms.tasks import Reference
+
+__all__ = ["VehicleInputs", "VehicleOutput", "heading_of"]
+
+
+def heading_of(R_wv_: np.ndarray) -> float:
+    """Heading phi (rad) of D.1 of a vehicle orientation (3, 3), its rotation about z only."""
+    return float(wrap_angle(math.atan2(R_wv_[1, 0], R_wv_[0, 0]) + math.pi / 2))
+
+
+class VehicleInputs(NamedTuple):
+    """eta: (3,) vehicle pose (m, m, rad). q: (n,) joints (rad). wrench_p: (6,) measured
+    wrench on the tool, wrist frame (N, N m). ref: the tool reference now."""
+
+    eta: np.ndarray
+    q: np.ndarray
+    wrench_p: np.ndarray
+    ref: Reference
+
+
+class VehicleOutput(NamedTuple):
+    """tau: (3,) control (N, N, N m) in v (6.7). eta_ref: (3,) reference (4.58).
+    mu: filtered heading offset (rad). moving: Gamma of (6.5). f_v: (3,) measured force in v."""
+
+    tau: np.ndarray
+    eta_ref: np.ndarray
+    mu: float
+    moving: bool
+    f_v: np.ndarray
