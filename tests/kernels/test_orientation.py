@@ -185,12 +185,22 @@ def test_rotation_angle_matches_scipy():
     Rs, Rds = _random_rotations(13, 300), _random_rotations(14, 300)
     for R, R_d in zip(Rs, Rds, strict=True):
         want = (Rotation.from_matrix(R).inv() * Rotation.from_matrix(R_d)).magnitude()
-        assert ori.rotation_angle(_t(R), _t(R_d)) == pytest.approx(want, abs=1e-7)
+        assert ori.rotation_angle(_t(R), _t(R_d)) == pytest.approx(want, abs=1e-12)
     assert ori.rotation_angle(_t(np.eye(3)), _t(np.eye(3))) == 0.0
     assert ori.rotation_angle(_t(np.eye(3)), _t(np.diag([1.0, -1.0, -1.0]))) == pytest.approx(
         math.pi
     )
     assert math.isnan(ori.rotation_angle((math.nan,) * 9, _t(np.eye(3))))
+
+
+@pytest.mark.parametrize("angle", [1e-9, 1e-7, 1e-4, 3.0, math.pi - 1e-6])
+def test_rotation_angle_is_exact_to_rounding_at_small_and_large_angles(angle):
+    # acos((tr - 1) / 2) alone gives about 1e-8 of noise near 0; the sine keeps it exact
+    axis = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+    R = Rotation.from_rotvec([0.4, 0.1, -0.2]).as_matrix()
+    R_d = R @ Rotation.from_rotvec(angle * axis).as_matrix()
+    got = ori.rotation_angle(_t(R), _t(R_d))
+    assert got == pytest.approx(angle, rel=1e-6, abs=1e-15)
 
 
 # --- the command (4.43) ----------------------------------------------------------------------

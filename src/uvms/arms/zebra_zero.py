@@ -24,15 +24,11 @@ import numpy as np
 
 from uvms import _validate
 from uvms.arms.base import Point
+from uvms.kernels import zebra
 from uvms.spatial import make_transform, shift_jacobian
 
 __all__ = ["ZebraZeroParams", "ZebraZero", "zebra_zero", "wrist_ik"]
 
-# Fixed rotation between frame 3 and the standard Z-Y-Z wrist (read off Eq. D.3, see above).
-_Q = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-_RZ_PI = np.diag([-1.0, -1.0, 1.0])
-_Q.setflags(write=False)
-_RZ_PI.setflags(write=False)
 
 
 def _deg(values: tuple[float, ...]) -> np.ndarray:
@@ -65,29 +61,12 @@ class ZebraZeroParams:
         object.__setattr__(self, "q_max", q_max)
 
 
-def _link_transforms(params: ZebraZeroParams, q: np.ndarray) -> tuple[np.ndarray, ...]:
-    """T01, T12, T23, T36 of Eq. (D.3), each (4, 4)."""
-    c1, c2, c3, c4, c5, c6 = np.cos(q)
-    s1, s2, s3, s4, s5, s6 = np.sin(q)
-    L1, L2 = params.L1, params.L2
-    T01 = np.array([[c1, 0, s1, 0], [s1, 0, -c1, 0], [0, 1, 0, 0], [0, 0, 0, 1.0]])
-    T12 = np.array([[c2, -s2, 0, L1 * c2], [s2, c2, 0, L1 * s2], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-    T23 = np.array([[-s3, -c3, 0, -L2 * s3], [c3, -s3, 0, L2 * c3], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-    R36 = np.array(
-        [
-            [s5 * c6, -s5 * s6, c5],
-            [-(c4 * c5 * c6 - s4 * s6), c4 * c5 * s6 + s4 * c6, c4 * s5],
-            [-(s4 * c5 * c6 + c4 * s6), s4 * c5 * s6 - c4 * c6, s4 * s5],
-        ]
-    )
-    return T01, T12, T23, make_transform(R36, np.zeros(3))
+def _mat(R9: tuple) -> np.ndarray:
+    return np.array(R9).reshape(3, 3)
 
 
-def _R03(q_p: np.ndarray) -> np.ndarray:
-    """Rotation of frame 3 into the base, R01 R12 R23 of Eq. (D.3), (3, 3)."""
-    c1, s1 = np.cos(q_p[0]), np.sin(q_p[0])
-    c23, s23 = np.cos(q_p[1] + q_p[2]), np.sin(q_p[1] + q_p[2])
-    return np.array([[-c1 * s23, -c1 * c23, s1], [-s1 * s23, -s1 * c23, -c1], [c23, -s23, 0.0]])
+def _transform(R9: tuple, x: tuple) -> np.ndarray:
+    return make_transform(_mat(R9), np.array(x))
 
 
 @dataclass(frozen=True)
@@ -126,10 +105,11 @@ class ZebraZero:
     def fk_wrist(self, q: np.ndarray) -> np.ndarray:
         """Wrist pose ``T_bp = T01 T12 T23 T36`` (4, 4) in the base frame b (Eq. D.3-D.5).
 
-        q: (6,) joint angles (rad). The translation is ``b_x_p`` of (D.5) (m).
+        q: (6,) joint angles (rad). The translation is ``b_x_p`` of (D.5) (m). The law is the
+        kernel :func:`uvms.kernels.zebra.fk_wrist`.
         """
-        T01, T12, T23, T36 = _link_transforms(self.params, self._q(q))
-        return T01 @ T12 @ T23 @ T36
+        R_bp, x_bp = zebra.fk_wrist(self._q(q), self.params.L1, self.params.L2)
+        return _transform(R_bp, x_bp)
 
     def fk(self, q: np.ndarray) -> np.ndarray:
         """Tool-tip pose ``T_be = T_bp T_pe`` (4, 4) in the base frame b (Eq. D.8, 2.10).
@@ -143,76 +123,51 @@ class ZebraZero:
         """Frames 1, 2, 3 of Eq. (D.3) in the base b: ``T01, T02 = T01 T12, T03 = T02 T23``.
 
         q: (6,) rad (only q1..q3 matter). Each (4, 4); translations in m. Frame 2's origin is
-        the elbow, frame 3's the wrist centre (its x axis along the forearm).
+        the elbow, frame 3's the wrist centre (its x axis along the forearm). The law is the
+        kernel :func:`uvms.kernels.zebra.link_frames`.
         """
-        T01, T12, T23, _ = _link_transforms(self.params, self._q(q))
-        T02 = T01 @ T12
-        return T01, T02, T02 @ T23
+        R01, R02, x02, R03, x03, _ = zebra.link_frames(self._q(q), self.params.L1, self.params.L2)
+        return _transform(R01, (0.0, 0.0, 0.0)), _transform(R02, x02), _transform(R03, x03)
 
     def link_origins(self, q: np.ndarray) -> np.ndarray:
         """(4, 3) points in frame b (m): shoulder (base origin), elbow, wrist centre, tool tip.
 
         q: (6,) rad. The elbow is the origin of frame 2 (Eq. D.3, T01 T12).
         """
-        T01, T12, T23, T36 = _link_transforms(self.params, self._q(q))
-        T02 = T01 @ T12
-        T_bp = T02 @ T23 @ T36
-        tip = T_bp[:3, 3] + T_bp[:3, 2] * self.params.L3
-        return np.array([np.zeros(3), T02[:3, 3], T_bp[:3, 3], tip])
+        _, T02, T03 = self.link_frames(q)
+        T_be = self.fk(q)
+        return np.array([np.zeros(3), T02[:3, 3], T03[:3, 3], T_be[:3, 3]])
 
     def position_jacobian(self, q: np.ndarray) -> np.ndarray:
         """Wrist-position Jacobian ``b_J_p`` (3, 3) = d(b_x_p)/d(q1, q2, q3), Eq. (D.6), (D.7).
 
         q: (6,) rad (only q1..q3 matter). Returns m/rad. Column 2 is the derivative of (D.5):
         ``(-c1 (L1 s2 + L2 c23), -s1 (L1 s2 + L2 c23), L1 c2 - L2 s23)``; the printed (D.7)
-        has ``L1 c2 - L2 s23`` in rows 1 and 2 of that column, a misprint.
+        has ``L1 c2 - L2 s23`` in rows 1 and 2 of that column, a misprint (docs/errata.md
+        item 12). The law is the kernel :func:`uvms.kernels.zebra.jacobian_wrist`.
         """
-        q = self._q(q)
-        L1, L2 = self.params.L1, self.params.L2
-        c1, s1 = np.cos(q[0]), np.sin(q[0])
-        c2, s2 = np.cos(q[1]), np.sin(q[1])
-        c23, s23 = np.cos(q[1] + q[2]), np.sin(q[1] + q[2])
-        reach = L1 * c2 - L2 * s23  # horizontal distance of the wrist from the q1 axis
-        height = L1 * s2 + L2 * c23
-        return np.array(
-            [
-                [-s1 * reach, -c1 * height, -L2 * c1 * c23],
-                [c1 * reach, -s1 * height, -L2 * s1 * c23],
-                [0.0, reach, -L2 * s23],
-            ]
-        )
+        return self.jacobian(q, point="wrist")[:3, :3]
 
     def jacobian(self, q: np.ndarray, point: Point = "tool") -> np.ndarray:
         """Geometric Jacobian (6, 6) in the base frame b, rows [linear; angular] (Eq. 2.15-2.16).
 
         q: (6,) rad. ``point="wrist"``: ``b_J_p = [[J11, 0], [J21, J22]]`` (Eq. 2.17, 4.28), with
-        J11 the corrected (D.7) and the angular rows the joint axes z0..z5 in b. ``"tool"``: the
-        same moved to the tool tip by ``b_x_e - b_x_p = R_bp (0, 0, L3)`` (Eq. 2.18).
-        Linear rows in m/rad, angular rows dimensionless (rad/s per rad/s).
+        J11 the corrected (D.7) and the angular rows the joint axes z0..z5 in b
+        (:func:`uvms.kernels.zebra.jacobian_wrist`). ``"tool"``: the same moved to the tool tip
+        by ``b_x_e - b_x_p = R_bp (0, 0, L3)`` (Eq. 2.18). Linear rows in m/rad, angular rows
+        dimensionless (rad/s per rad/s).
         """
         if point not in ("tool", "wrist"):
             raise ValueError(f"point: must be 'tool' or 'wrist', got {point!r}")
         q = self._q(q)
-        R03 = _R03(q[:3])
-        c4, s4 = np.cos(q[3]), np.sin(q[3])
-        c5, s5 = np.cos(q[4]), np.sin(q[4])
-        z12 = np.array([np.sin(q[0]), -np.cos(q[0]), 0.0])  # z1 = z2: axes of joints 2 and 3
-        axes = np.column_stack(
-            (
-                (0.0, 0.0, 1.0),  # z0: joint 1
-                z12,
-                z12,
-                R03 @ _Q[:, 2],  # joint 4 turns about x3
-                R03 @ (_Q @ np.array([-s4, c4, 0.0])),  # joint 5: R03 Q Rz(q4) y
-                R03 @ np.array([c5, c4 * s5, s4 * s5]),  # joint 6: the wrist z axis
-            )
-        )
+        J11, J21, J22 = zebra.jacobian_wrist(q, self.params.L1, self.params.L2)
         J = np.zeros((6, 6))
-        J[:3, :3] = self.position_jacobian(q)
-        J[3:, :] = axes
+        J[:3, :3] = _mat(J11)
+        J[3:, :3] = _mat(J21)
+        J[3:, 3:] = _mat(J22)
         if point == "wrist":
             return J
-        R_bp = R03 @ _link_transforms(self.params, q)[3][:3, :3]
+        R_bp = self.fk_wrist(q)[:3, :3]
         return shift_jacobian(J, np.eye(3), R_bp @ np.array([0.0, 0.0, self.params.L3]))
 
     def wrist_ik(
@@ -255,28 +210,10 @@ def wrist_ik(
     q_p = _validate.vector("q_p", q_p, 3)
     lo, hi = params.q_min[3:], params.q_max[3:]
     prev = 0.5 * (lo + hi) if q_o_prev is None else _validate.vector("q_o_prev", q_o_prev, 3)
-
-    M = _Q.T @ _R03(q_p).T @ R_bp @ _RZ_PI.T  # = Rz(q4) Ry(q5) Rz(q6)
-    s5 = float(np.hypot(M[0, 2], M[1, 2]))
-    candidates = []
-    if s5 > 1e-12:
-        q5 = np.arctan2(s5, M[2, 2])
-        q4 = np.arctan2(M[1, 2], M[0, 2])
-        q6 = np.arctan2(M[2, 1], -M[2, 0])
-        candidates += [(q4, q5, q6), (q4 + np.pi, -q5, q6 + np.pi)]
-    elif M[2, 2] > 0.0:  # q5 = 0: M = Rz(q4 + q6)
-        q4 = float(np.clip(prev[0], lo[0], hi[0]))
-        candidates.append((q4, 0.0, np.arctan2(M[1, 0], M[0, 0]) - q4))
-    best, best_dist = None, np.inf
-    tol = 1e-12
-    for q4, q5, q6 in candidates:
-        for k4 in (-2, -1, 0, 1, 2):
-            for k6 in (-2, -1, 0, 1, 2):
-                cand = np.array([q4 + 2 * np.pi * k4, q5, q6 + 2 * np.pi * k6])
-                if np.all(cand >= lo - tol) and np.all(cand <= hi + tol):
-                    dist = float(np.linalg.norm(cand - prev))
-                    if dist < best_dist:
-                        best, best_dist = np.clip(cand, lo, hi), dist
-    if best is None:
+    ok, q4, q5, q6 = zebra.wrist_ik(
+        tuple(float(v) for v in R_bp.ravel()), *(float(v) for v in q_p),
+        *(float(v) for v in prev), *(float(v) for v in lo), *(float(v) for v in hi),
+    )  # fmt: skip
+    if not ok:
         raise ValueError("R_bp: no wrist solution (q4, q5, q6) within the joint limits")
-    return best
+    return np.array([q4, q5, q6])

@@ -162,20 +162,29 @@ def rpy_to_omega(rpy):
 
 @kernel
 def rotation_angle(R_we, R_we_d):
-    """Angle (rad, in [0, pi]) of ``R_we^T R_we_d`` between two rotations (9-tuples).
+    """Angle (rad, in [0, pi]) of ``M = R_we^T R_we_d`` between two rotations (9-tuples).
 
-    ``acos((tr(R_we^T R_we_d) - 1) / 2)``, the argument clipped to [-1, 1]. Returns NaN for
-    non-finite input.
+    ``atan2(|vee(M - M^T)| / 2, (tr M - 1) / 2)``: the sine and the cosine of the angle, so it
+    is exact to rounding at every angle. (``acos((tr M - 1) / 2)`` alone turns a rounding of
+    1e-16 in M into 1e-8 rad near 0.) Returns NaN for non-finite input.
     """
-    A, B = R_we, R_we_d  # tr(A^T B): the sum of the elementwise products, column by column
-    t = 0.0
+    A, B = R_we, R_we_d
+    # M = A^T B, M_ij = sum_k A_ki B_kj
+    m01 = A[0] * B[1] + A[3] * B[4] + A[6] * B[7]
+    m02 = A[0] * B[2] + A[3] * B[5] + A[6] * B[8]
+    m10 = A[1] * B[0] + A[4] * B[3] + A[7] * B[6]
+    m12 = A[1] * B[2] + A[4] * B[5] + A[7] * B[8]
+    m20 = A[2] * B[0] + A[5] * B[3] + A[8] * B[6]
+    m21 = A[2] * B[1] + A[5] * B[4] + A[8] * B[7]
+    t = 0.0  # tr M
     t += A[0] * B[0] + A[3] * B[3] + A[6] * B[6]
     t += A[1] * B[1] + A[4] * B[4] + A[7] * B[7]
     t += A[2] * B[2] + A[5] * B[5] + A[8] * B[8]
     c = (t - 1.0) / 2.0
-    if not math.isfinite(c):
+    s = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
+    if not (math.isfinite(c) and math.isfinite(s)):
         return math.nan
-    return math.acos(min(1.0, max(-1.0, c)))
+    return math.atan2(s, c)
 
 
 @kernel

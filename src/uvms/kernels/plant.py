@@ -41,7 +41,10 @@ from uvms.kernels.reaction import tau_e
 from uvms.kernels.rov import rk4_nu
 from uvms.kernels.sensor import SensorState, sensor_init, sensor_step
 
-__all__ = ["PlantState", "init_plant_state", "joints_step", "measure", "plant_step"]
+__all__ = [
+    "PlantState", "init_plant_state", "joints_step", "measure", "joints_tick",
+    "follow_and_measure", "plant_step", "plant_step_commanded",
+]  # fmt: skip
 
 _Z3 = (0.0, 0.0, 0.0)
 
@@ -116,19 +119,43 @@ def measure(ps, kin, p, pushes, noise, t, first):
 
 
 @kernel
-def plant_step(ps, kin, p, pushes, noise, u, tau, t_next):
-    """One plant step of p.d.dt under the held u and tau, ending with :func:`measure`."""
-    d = p.d
-    dt = d.dt
+def joints_tick(ps, p, u):
+    """The joints over one plant step under the held rates u (n,) (4.22 or fig. 4.2)."""
+    dt = p.d.dt
     first_order = p.arm.joint_model == 1
     a = math.exp(-dt / p.arm.joint_time_constant_s) if first_order else 0.0
     limited = joints_step(ps.q, ps.q_dot, u, dt, first_order, a, p.geom.q_min, p.geom.q_max)
     ps.joint_limited = 1.0 if limited else 0.0
+
+
+@kernel
+def follow_and_measure(ps, kin, p, pushes, noise, nu, t_next):
+    """The Nomad following the body velocity nu (3-tuple, v) through its own loop, then
+    :func:`measure` at t_next: ``cmd = R_wv nu`` (fig. 3.5) at the heading of the last
+    measure."""
+    d = p.d
+    put3(ps.nu, nu)
+    sp, cp = kin.sin_phi, kin.cos_phi  # R_wv of the heading now (D.1), from the last measure
+    cmd = mv((sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0), nu)  # fig. 3.5
+    nomad_step(p.nomad, ps.eta, ps.eta_dot, cmd, d.dt, d.nomad_exp, d.nomad_expm1)
+    measure(ps, kin, p, pushes, noise, t_next, False)
+
+
+@kernel
+def plant_step(ps, kin, p, pushes, noise, u, tau, t_next):
+    """One plant step of p.d.dt under the held u and tau, ending with :func:`measure`: the
+    joints, the emulated ROV (3.8) under tau plus tau_E (4.51) by RK4, the Nomad following it."""
+    joints_tick(ps, p, u)
     e = ps.tau_e6
     tau_all = (tau[0] + e[0], tau[1] + e[1], tau[2] + e[5])  # control + contact (4.51)
-    nu = rk4_nu(p.rov, vec3(ps.nu), tau_all, dt)
-    put3(ps.nu, nu)
-    sp, cp = kin.sin_phi, kin.cos_phi  # R_wv of the heading now, from the last measure
-    cmd = mv((sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0), nu)  # fig. 3.5
-    nomad_step(p.nomad, ps.eta, ps.eta_dot, cmd, dt, d.nomad_exp, d.nomad_expm1)
-    measure(ps, kin, p, pushes, noise, t_next, False)
+    nu = rk4_nu(p.rov, vec3(ps.nu), tau_all, p.d.dt)
+    follow_and_measure(ps, kin, p, pushes, noise, nu, t_next)
+
+
+@kernel
+def plant_step_commanded(ps, kin, p, pushes, noise, u, nu, t_next):
+    """One plant step with the Nomad following a commanded body velocity nu (3,) (v), as in
+    the runtime, where the ROV emulation runs in the vehicle node: the joints, then the Nomad
+    under ``R_wv nu`` (fig. 3.5), then :func:`measure` at t_next."""
+    joints_tick(ps, p, u)
+    follow_and_measure(ps, kin, p, pushes, noise, (nu[0], nu[1], nu[2]), t_next)

@@ -13,12 +13,25 @@ import math
 from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import mm, mtm, mv
 
-__all__ = ["fk_wrist", "R03", "jacobian_wrist", "wrist_ik", "rot_to_quat", "quaternion_error"]
+__all__ = [
+    "link_frames",
+    "fk_wrist",
+    "R03",
+    "jacobian_wrist",
+    "wrist_ik",
+    "rot_to_quat",
+    "quaternion_error",
+]
 
 
-@kernel
-def fk_wrist(q, L1, L2):
-    """(R_bp, b_x_p): wrist rotation (9-tuple) and centre (m) in b, Eq. (D.3)-(D.5)."""
+@kernel(inline=True)
+def link_frames(q, L1, L2):
+    """The frames of the chain (D.3) in b: (R01, R02, x02, R03, x03, R36).
+
+    q: (6,) rad; L1, L2 (m). Rotations are 9-tuples, x02 the elbow (origin of frame 2) and
+    x03 the wrist centre (origin of frame 3, = b_x_p of D.5), m. R36 is the wrist's rotation
+    in frame 3, so ``R_bp = R03 R36``.
+    """
     c1, s1 = math.cos(q[0]), math.sin(q[0])
     c2, s2 = math.cos(q[1]), math.sin(q[1])
     c3, s3 = math.cos(q[2]), math.sin(q[2])
@@ -40,6 +53,13 @@ def fk_wrist(q, L1, L2):
     R03_ = mm(R02, R23)
     d = mv(R02, x23)
     x03 = (d[0] + x02[0], d[1] + x02[1], d[2] + x02[2])
+    return R01, R02, x02, R03_, x03, R36
+
+
+@kernel
+def fk_wrist(q, L1, L2):
+    """(R_bp, b_x_p): wrist rotation (9-tuple) and centre (m) in b, Eq. (D.3)-(D.5)."""
+    _, _, _, R03_, x03, R36 = link_frames(q, L1, L2)
     return mm(R03_, R36), x03
 
 
@@ -104,7 +124,7 @@ def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
     """
     if not is_rotation(R_bp):
         return False, 0.0, 0.0, 0.0
-    Qt = (0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0)  # Q^T of zebra_zero._Q
+    Qt = (0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0)  # Q^T (Q: frame 3 to the Z-Y-Z wrist, D.3)
     Rz_pi_t = (-1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0)
     R = R03(q0, q1, q2)
     M = mm(mm(mm(Qt, (R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8])), R_bp), Rz_pi_t)

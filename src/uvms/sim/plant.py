@@ -23,17 +23,12 @@ element (see :mod:`uvms.control.ticks` for why); they only call the kernels in o
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from uvms.control.ticks import entry, one
 from uvms.kernels import kinematics as kin_kernels
 from uvms.kernels import records
-from uvms.kernels.kinematics import R_wv
-from uvms.kernels.linalg import mv
-from uvms.kernels.nomad import nomad_step
-from uvms.kernels.plant import init_plant_state, joints_step, measure, plant_step
+from uvms.kernels.plant import init_plant_state, measure, plant_step, plant_step_commanded
 
 __all__ = ["PlantState", "Plant", "plant_init", "plant_tick", "plant_tick_commanded"]
 
@@ -63,22 +58,9 @@ def plant_tick(ps_a, kin_a, p_a, pushes, noise, u, tau, t_next):
 
 @entry
 def plant_tick_commanded(ps_a, kin_a, p_a, pushes, noise, u, nu, t_next):
-    """One plant step with the Nomad following the commanded body velocity nu (3,) (v):
-    the joints (:func:`uvms.kernels.plant.joints_step`), the Nomad's loop under the command
-    ``R_wv nu`` (fig. 3.5, :func:`uvms.kernels.nomad.nomad_step`), then
-    :func:`uvms.kernels.plant.measure` at t_next."""
-    ps, kin, p = ps_a[0], kin_a[0], p_a[0]
-    d = p.d
-    dt = d.dt
-    first_order = p.arm.joint_model == 1
-    a = math.exp(-dt / p.arm.joint_time_constant_s) if first_order else 0.0
-    limited = joints_step(ps.q, ps.q_dot, u, dt, first_order, a, p.geom.q_min, p.geom.q_max)
-    ps.joint_limited = 1.0 if limited else 0.0
-    v = (nu[0], nu[1], nu[2])
-    ps.nu[0], ps.nu[1], ps.nu[2] = v
-    cmd = mv(R_wv(ps.eta[2]), v)
-    nomad_step(p.nomad, ps.eta, ps.eta_dot, cmd, dt, d.nomad_exp, d.nomad_expm1)
-    measure(ps, kin, p, pushes, noise, t_next, False)
+    """:func:`uvms.kernels.plant.plant_step_commanded`: one plant step with the Nomad
+    following the commanded body velocity nu (3,) (v)."""
+    plant_step_commanded(ps_a[0], kin_a[0], p_a[0], pushes, noise, u, nu, t_next)
 
 
 class PlantState:
