@@ -222,7 +222,7 @@ def sensor_step(
         raise ValueError(f"wrench_true_p: expected shape (6,), got {w.shape}")
     if not np.all(np.isfinite(w)):
         return ForceReading(state.output, state.saturated, False, True), state
-    k = math.floor(t * params.sample_rate_hz + 1e-6)  # the sample due now (the kernel's rule)
+    k = sensor_kernels.sample_index(params.sample_rate_hz, t)  # the sample due now
     if state.k_last is not None:
         if k < state.k_last:
             raise ValueError(f"t: {t!r} is before the last sample (index {state.k_last})")

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from uvms.kernels import records
 from uvms.kernels.jit import kernel
 
-__all__ = ["SensorState", "init_sensor_state", "sensor_init", "sensor_step"]
+__all__ = ["SensorState", "init_sensor_state", "sensor_init", "sample_index", "sensor_step"]
 
 
 @dataclass(frozen=True)
@@ -66,13 +66,20 @@ def sensor_init(ss, sp, limit, w, t):
 
 
 @kernel
+def sample_index(rate, t):
+    """The index k of the sample due at time t (s) at ``rate`` (Hz): ``floor(t rate)``, with a
+    tolerance of 1e-6 sample for the rounding of t = k dt."""
+    return math.floor(t * rate + 1e-6)
+
+
+@kernel
 def sensor_step(ss, sp, limit, a, w, t, noise):
     """The sensor at time t under the wrench w (6.2); updates ss in place."""
     for j in range(6):
         if not math.isfinite(w[j]):
             return  # rejected: the held reading stays, no noise drawn
     rate = sp.sample_rate_hz
-    k = math.floor(t * rate + 1e-6)
+    k = sample_index(rate, t)
     if ss.k_last >= 0.0 and k <= ss.k_last:
         return  # held between samples
     t_sample = k / rate
