@@ -39,7 +39,6 @@ def test_poses_match_the_arm_model_and_the_mounting():
     kin, arm, m = _kin(Q, ETA)
     T_we = pose_in_world(arm.fk(Q), ETA, m)
     np.testing.assert_allclose(kin.x_e_w, T_we[:3, 3], atol=1e-14)
-    np.testing.assert_allclose(kin.x_e_w_v, T_we[:3, 3], atol=1e-14)
     np.testing.assert_allclose(np.reshape(kin.R_wp, (3, 3)), T_we[:3, :3], atol=1e-14)
     np.testing.assert_allclose(kin.x_be, arm.fk(Q)[:3, 3], atol=1e-14)
     R_vp = np.reshape(kin.R_vp, (3, 3))

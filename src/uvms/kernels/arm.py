@@ -334,7 +334,7 @@ def arm_step_full(
     R_wb = mat9(kin.R_wb)
     R_wp = mat9(kin.R_wp)
     R_we = mat9(kin.R_we)  # the Zebra-Zero's tool axes are the wrist's; a chain's need not be
-    x_e_w = vec3(kin.x_e_w_v)
+    x_e_w = vec3(kin.x_e_w)
     x_v_w = vec3(kin.x_v_w)
     omega_v = (0.0, 0.0, eta_dot[2])
     x_dot_ffv = add((eta_dot[0], eta_dot[1], 0.0), cross(omega_v, sub(x_e_w, x_v_w)))  # (4.31)

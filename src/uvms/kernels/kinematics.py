@@ -12,10 +12,8 @@ fixed tool frame e on the last link): :func:`arm_pose` and :func:`arm_jacobians`
 
 - pose (``arm_pose``, every plant step): ``R_wv`` (D.1) and the vehicle origin ``x_v_w``;
   ``R_bp``, ``x_bp``, ``R_be``, ``x_be`` (in b); ``R_vp``, ``x_p_v`` (in v); ``R_wb``,
-  ``x_b_w``, ``R_wp``, ``R_we``, ``x_p_w``, ``x_e_w`` (in w, the rigid tool point);
-  ``x_e_w_v`` the same point summed through v first (x_v + R_wv (x_b_v + R_vb x_be)), the arm
-  controller's order, kept so the built-in runs stay bit-for-bit those before the kernels
-  were shared (the two differ by rounding only); ``sin_phi``, ``cos_phi`` of the heading.
+  ``x_b_w``, ``R_wp``, ``R_we``, ``x_p_w``, ``x_e_w`` (in w, the rigid tool point, shared by
+  the plant, the arm controller and the log); ``sin_phi``, ``cos_phi`` of the heading.
 - Jacobians (``arm_jacobians``, once per controller tick, at the same q): all in b, of the
   decoupled structure of a spherical wrist (4.29)-(4.31): ``Jp_b`` (J11, wrist-centre velocity
   from the arm joints q1..q3), ``Jo_b`` (J21, angular velocity from q1..q3), ``Jw_b`` (J22,
@@ -84,7 +82,6 @@ class Kinematics:
     R_we: tuple[float, ...] = _Z9
     x_p_w: tuple[float, float, float] = _Z3
     x_e_w: tuple[float, float, float] = _Z3
-    x_e_w_v: tuple[float, float, float] = _Z3
     Jp_b: tuple[float, ...] = _Z9
     Jo_b: tuple[float, ...] = _Z9
     Jw_b: tuple[float, ...] = _Z9
@@ -169,7 +166,6 @@ def _put_pose(kin, eta, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, tool_is_wrist):
     put9(kin.R_we, R_wp if tool_is_wrist else mm(R_wb, R_be))
     put3(kin.x_p_w, add(x_b_w, mv(R_wb, x_bp)))
     put3(kin.x_e_w, add(x_b_w, mv(R_wb, x_be)))
-    put3(kin.x_e_w_v, add(x_v, mv(Rw, add(x_b_v, mv(R_vb, x_be)))))
 
 
 @kernel(inline=True)
