@@ -159,7 +159,13 @@ def frame_gate(st, w, max_bad):
 
 @kernel
 def hybrid_law(st, arm, R_wr, R_wp, x_e_w, ref_x, ref_xd, f_p, f_d, f_d_dot, K, T):
-    """(v_r, e_x_r, e_f_r) of (6.11), (5.6), (6.1) in the control frame r."""
+    """(v_r, e_x_r, e_f_r) of (6.11), (5.6), (6.1) in the control frame r.
+
+    The force feed-forward is the velocity that changes the force at the reference's rate,
+    ``-f_dot^d / K`` with ``f^d = (0, 0, -f_d)`` in r, i.e. ``+f_d_dot / K`` on r_z; the printed
+    (5.6) adds the force rate itself (docs/errata.md item 5). With ``velocity_feedforward``
+    off this is (6.11) as printed, which drops the feed-forwards of (6.1) (item 7).
+    """
     e_x_r = mtv(R_wr, sub(ref_x, x_e_w))
     f_r = mtv(R_wr, mv(R_wp, f_p))
     e_f_r = (0.0 - f_r[0], 0.0 - f_r[1], -f_d - f_r[2])  # f^d = (0, 0, -f_d) in r
@@ -209,7 +215,11 @@ def open_loop_wrist(
 
 @kernel
 def decoupled_solve(kin, v_e_b, R_bp_d, q, p):
-    """(4.32) with the open-loop wrist: (u_p, u_o, dls, wrist_limited)."""
+    """(4.32) with the open-loop wrist: (u_p, u_o, dls, wrist_limited).
+
+    The wrist rates u_o are known first (6.4.1), so (4.32) is solved for u_p with the tool's
+    block ``J11 - S(b_r) J21`` (docs/errata.md item 9).
+    """
     arm = p.arm
     T = arm.period_s
     A = mat9(kin.Je_b)

@@ -76,7 +76,7 @@ def vehicle_step(st, p, kin, eta, w, ref_x, ref_R):
     phi = heading_reference(ref_R, mat9(p.d.R_be_star), R_vb, st.phi_prev, 1.0)
     st.phi_prev = phi
     off = add(vec3(p.mount.x_b_v), mv(R_vb, vec3(p.d.x_e_b_star)))
-    xv = sub(ref_x, mv(R_wv(phi), off))  # (4.48)
+    xv = sub(ref_x, mv(R_wv(phi), off))  # (4.47)/(4.48) (docs/errata.md item 14)
     xr0, xr1 = xv[0], xv[1]
     if v.hysteresis:  # (6.5)
         wq = kin.w
@@ -91,7 +91,9 @@ def vehicle_step(st, p, kin, eta, w, ref_x, ref_R):
     f_v = mv(mat9(kin.R_vp), (w[0], w[1], w[2]))  # (4.51)
     mu_raw = 0.0
     if v.alignment and math.hypot(f_v[0], f_v[1]) >= v.alignment_threshold_n:  # (4.54)
-        phi_f = math.atan2(f_v[0], -f_v[1])
+        phi_f = math.atan2(f_v[0], -f_v[1])  # the force's source, from the front +y_v
+        # the source's angle in w relative to phi*: (4.52) at the instant the force appears,
+        # and it settles facing the force, not half-way (docs/errata.md item 8)
         mu_raw = wrap_angle(eta2 + phi_f - phi)
     if v.alignment:
         a = p.d.align_a

@@ -75,7 +75,8 @@ def R03(q0, q1, q2):
 def jacobian_wrist(q, L1, L2):
     """(J11, J21, J22) of the wrist Jacobian ``[[J11, 0], [J21, J22]]`` in b (Eq. 2.17, 4.28).
 
-    J11 (m/rad) is the corrected (D.7); J21, J22 hold the joint axes z0..z5 in b as columns.
+    J11 (m/rad) is the corrected (D.7) (docs/errata.md item 12: column 2, rows 1 and 2);
+    J21, J22 hold the joint axes z0..z5 in b as columns.
     """
     c1, s1 = math.cos(q[0]), math.sin(q[0])
     c2, s2 = math.cos(q[1]), math.sin(q[1])
@@ -171,7 +172,11 @@ def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
 
 @kernel
 def rot_to_quat(R):
-    """Unit quaternion (delta, e1, e2, e3), delta >= 0, of :func:`uvms.spatial.rot_to_quat`."""
+    """Unit quaternion (delta, e1, e2, e3), delta >= 0, of the rotation R (9-tuple), (C.5).
+
+    Shepperd's method: equal to the printed (C.5) wherever it is defined, and exact at the
+    rotations by pi where (C.5) loses the signs (docs/errata.md item 1).
+    """
     t = R[0] + R[4] + R[8]
     sq = (t + 1.0, 1.0 + 2 * R[0] - t, 1.0 + 2 * R[4] - t, 1.0 + 2 * R[8] - t)
     k = 0
