@@ -176,7 +176,7 @@ def _zebra_pose(q, L1, L2, L3):
     return R_bp, x_bp, R_bp, x_be
 
 
-@kernel
+@kernel(inline=True)
 def kin_pose(kin, q, eta, L1, L2, L3, R_vb, x_b_v):
     """The poses of ``kin`` for the Zebra-Zero in closed form at q (6,) rad and the vehicle
     pose eta (3,) (m, m, rad).

@@ -90,7 +90,7 @@ def joints_step(q, q_dot, u, dt, first_order, a, q_min, q_max):
     return limited
 
 
-@kernel
+@kernel(inline=True)
 def measure(ps, kin, p, pushes, noise, t, first):
     """Kinematics, contact, push, sensor and tau_E at the plant state, time t."""
     d = p.d
@@ -118,7 +118,7 @@ def measure(ps, kin, p, pushes, noise, t, first):
     e[3], e[4], e[5] = m_v
 
 
-@kernel
+@kernel(inline=True)
 def joints_tick(ps, p, u):
     """The joints over one plant step under the held rates u (n,) (4.22 or fig. 4.2)."""
     dt = p.d.dt
@@ -128,7 +128,7 @@ def joints_tick(ps, p, u):
     ps.joint_limited = 1.0 if limited else 0.0
 
 
-@kernel
+@kernel(inline=True)
 def follow_and_measure(ps, kin, p, pushes, noise, nu, t_next):
     """The Nomad following the body velocity nu (3-tuple, v) through its own loop, then
     :func:`measure` at t_next: ``cmd = R_wv nu`` (fig. 3.5) at the heading of the last
@@ -141,7 +141,7 @@ def follow_and_measure(ps, kin, p, pushes, noise, nu, t_next):
     measure(ps, kin, p, pushes, noise, t_next, False)
 
 
-@kernel
+@kernel(inline=True)
 def plant_step(ps, kin, p, pushes, noise, u, tau, t_next):
     """One plant step of p.d.dt under the held u and tau, ending with :func:`measure`: the
     joints, the emulated ROV (3.8) under tau plus tau_E (4.51) by RK4, the Nomad following it."""
