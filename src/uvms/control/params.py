@@ -18,13 +18,11 @@ import math
 
 import numpy as np
 
-from uvms.arms.chain_params import chain_params, chain_record_dtype
+from uvms.arms.chain_params import ChainParams, chain_params
 from uvms.arms.urdf import UrdfArm
-from uvms.arms.zebra_zero import ZebraZero, ZebraZeroParams
+from uvms.arms.zebra_zero import ZebraZero
 from uvms.frames import Mounting
-from uvms.kernels import chain as chain_kernels
-from uvms.kernels import linalg, records, zebra
-from uvms.kernels.kinematics import ARM_CHAIN, ARM_CLOSED_FORM
+from uvms.kernels import records
 from uvms.scenarios.schema import (
     ArmSpec,
     NomadSpec,
@@ -35,51 +33,25 @@ from uvms.scenarios.schema import (
     TaskSpec,
     VehicleSpec,
 )
-from uvms.sim.params import Derived
+from uvms.sim.params import LOOP_JOINTS, Derived, arm_part, posture_numbers
 
-__all__ = ["controller_params", "posture_numbers", "arm_part", "LOOP_JOINTS"]
-
-LOOP_JOINTS = 6  # the kernels' arm: six joints
+__all__ = ["controller_params", "LOOP_JOINTS"]
 
 
-def _t(a: object) -> tuple[float, ...]:
-    return tuple(float(v) for v in np.ravel(np.asarray(a, dtype=float)))
-
-
-def arm_part(arm: ZebraZero | UrdfArm) -> tuple[ZebraZeroParams, np.record, int]:
-    """(geom, chain record, arm_kind) of the parameter record for ``arm``: the Zebra-Zero's
-    parameters and a zero chain, or a six-joint URDF chain (its record; its limits in geom,
-    whose lengths then go unread). ValueError naming ``arm`` for another arm."""
+def _chain_of(arm: ZebraZero | UrdfArm) -> ChainParams | None:
+    """None for the Zebra-Zero, the chain of a six-joint URDF arm; ValueError naming ``arm``
+    (or ``arm.urdf``) for another arm."""
     if isinstance(arm, ZebraZero):
-        return arm.params, records.zeros(chain_record_dtype(LOOP_JOINTS)), ARM_CLOSED_FORM
+        return None
     if not isinstance(arm, UrdfArm) or arm.n != LOOP_JOINTS:
         raise ValueError(
             f"arm: the kernels take the Zebra-Zero or a {LOOP_JOINTS}-joint URDF chain, got "
             f"{type(arm).__name__} with {arm.n} joints"
         )
     try:
-        cp = chain_params(arm)
+        return chain_params(arm)
     except ValueError as exc:
         raise ValueError(f"arm.urdf: {exc}") from None
-    return ZebraZeroParams(q_min=arm.q_min, q_max=arm.q_max), cp.record(), ARM_CHAIN
-
-
-def posture_numbers(arm, q_star: np.ndarray, chain=None) -> tuple[float, tuple, tuple]:
-    """(w*, R_be* 9-tuple, x_e_b* 3-tuple) at the preferred posture q* (6,) rad (4.50, 6.3):
-    |det J11(q*)| (m^3) of the wrist point's Jacobian on the first three joints (the closed
-    form's :func:`uvms.kernels.zebra.jacobian_wrist`, or the chain's
-    :func:`uvms.kernels.chain.chain_jacobian` for a chain record), the tool's pose in b."""
-    q = np.ascontiguousarray(q_star, dtype=float)
-    if chain is None:
-        P = arm.params
-        J11 = zebra.jacobian_wrist(q, P.L1, P.L2)[0]  # module attributes: jit_disabled swaps them
-    else:
-        J_p, J_e = np.zeros((6, q.size)), np.zeros((6, q.size))
-        chain_kernels.chain_jacobian(q, chain.links, chain.offsets, chain.ends, chain.kinds,
-                                     int(chain.wrist_joint), J_p, J_e)  # fmt: skip
-        J11 = chain_kernels.wrist_blocks(J_p)[0]
-    T = arm.fk(q)
-    return float(abs(linalg.det3(J11))), _t(T[:3, :3]), _t(T[:3, 3])
 
 
 def controller_params(
@@ -91,7 +63,8 @@ def controller_params(
     tip_stiffness: float = 800.0,
     q_star: np.ndarray | None = None,
 ) -> np.record:
-    """The parameter record of a controller of ``arm`` (see :func:`arm_part`) on ``mounting``.
+    """The parameter record of a controller of ``arm`` on ``mounting``: the Zebra-Zero in
+    closed form or a six-joint URDF chain (:func:`uvms.sim.params.arm_part`).
 
     arm_spec, vehicle_spec: the controllers' tables (defaults when None). tip_stiffness: K
     (N/m) of the force feed-forward. q_star: (6,) rad, the vehicle controller's preferred
@@ -100,16 +73,15 @@ def controller_params(
     a = ArmSpec() if arm_spec is None else arm_spec
     v = VehicleSpec() if vehicle_spec is None else vehicle_spec
     qd = np.radians(np.resize(np.array(a.qd_max_deg_s, dtype=float), arm.n))
-    geom, chain, arm_kind = arm_part(arm)
+    cp = _chain_of(arm)
+    geom, chain, arm_kind = arm_part(arm, cp)
     w_star, R_be_star, x_e_b_star = (0.0, (0.0,) * 9, (0.0,) * 3)
     if q_star is not None:
-        w_star, R_be_star, x_e_b_star = posture_numbers(
-            arm, q_star, chain if arm_kind == ARM_CHAIN else None
-        )
+        w_star, R_be_star, x_e_b_star = posture_numbers(arm, cp, q_star)
     derived = Derived(
-        tip_stiffness=float(tip_stiffness), qd_max=_t(qd), w_star=w_star, R_be_star=R_be_star,
-        x_e_b_star=x_e_b_star, align_a=math.exp(-v.period_s / v.alignment_filter_s),
-        arm_kind=arm_kind,
+        tip_stiffness=float(tip_stiffness), qd_max=tuple(float(v) for v in qd),
+        w_star=w_star, R_be_star=R_be_star, x_e_b_star=x_e_b_star,
+        align_a=math.exp(-v.period_s / v.alignment_filter_s), arm_kind=arm_kind,
     )  # fmt: skip
     return records.compose(
         {

@@ -72,9 +72,16 @@ from uvms.kernels.frames import control_frame
 from uvms.kernels.jit import kernel
 from uvms.kernels.kinematics import ARM_CHAIN, mat9, put9, vec3
 from uvms.kernels.linalg import add, cross, dls3, dls3_s, mm, mtm, mtv, mv, sub
-from uvms.kernels.orientation import omega_command, orientation_error, rotation_angle
+from uvms.kernels.orientation import (
+    ORIENTATION_OPEN_LOOP,
+    omega_command,
+    orientation_error,
+    rotation_angle,
+)
 from uvms.kernels.pid import PidState, pid_step
+from uvms.kernels.records import codes
 from uvms.kernels.zebra import quaternion_error, wrist_ik
+from uvms.scenarios.schema import ArmSpec
 
 __all__ = [
     "ArmState",
@@ -94,9 +101,7 @@ __all__ = [
 
 MIN_SCALE = 0.1  # the speed factor at cond_stop
 
-FRAME_WRIST, FRAME_WORLD, FRAME_SURFACE = 0, 1, 2
-LAW_DECOUPLED, LAW_COUPLED = 0, 1
-ORIENTATION_OPEN_LOOP = 0
+LAW_DECOUPLED, LAW_COUPLED = codes(ArmSpec, "law", "decoupled", "coupled")
 _SENSOR = int(Fault.SENSOR)
 _FORCE = int(Fault.FORCE_LIMIT)
 _COND = int(Fault.COND_STOP)

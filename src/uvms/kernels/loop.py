@@ -36,6 +36,7 @@ from uvms.faults import Fault
 from uvms.kernels import records
 from uvms.kernels.arm import ArmState, arm_step_full
 from uvms.kernels.contact import surface_normal
+from uvms.kernels.frames import FRAME_SURFACE
 from uvms.kernels.jit import kernel
 from uvms.kernels.kinematics import Kinematics, arm_jacobians, mat9, vec3
 from uvms.kernels.plant import PlantState, measure, plant_step
@@ -46,7 +47,6 @@ from uvms.signals import index_of
 __all__ = ["RunState", "SimState", "init_sim_state", "start", "log_row", "diverged", "run_ticks"]
 
 _DIVERGED = int(Fault.DIVERGED)
-FRAME_SURFACE = 2
 
 # the log's columns, by name (a vector's first column; index_of checks they are consecutive)
 C_T = index_of("t")

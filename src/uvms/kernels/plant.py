@@ -38,13 +38,17 @@ from uvms.kernels.kinematics import arm_pose, mat9, put3, vec3
 from uvms.kernels.linalg import add, mv
 from uvms.kernels.nomad import nomad_step
 from uvms.kernels.reaction import tau_e
+from uvms.kernels.records import codes
 from uvms.kernels.rov import rk4_nu
 from uvms.kernels.sensor import SensorState, sensor_init, sensor_step
+from uvms.scenarios.schema import ArmSpec
 
 __all__ = [
     "PlantState", "init_plant_state", "joints_step", "measure", "joints_tick",
     "follow_and_measure", "plant_step", "plant_step_commanded",
 ]  # fmt: skip
+
+JOINT_IDEAL, JOINT_FIRST_ORDER = codes(ArmSpec, "joint_model", "ideal", "first_order")
 
 _Z3 = (0.0, 0.0, 0.0)
 
@@ -122,7 +126,7 @@ def measure(ps, kin, p, pushes, noise, t, first):
 def joints_tick(ps, p, u):
     """The joints over one plant step under the held rates u (n,) (4.22 or fig. 4.2)."""
     dt = p.d.dt
-    first_order = p.arm.joint_model == 1
+    first_order = p.arm.joint_model == JOINT_FIRST_ORDER  # fig. 4.2, else q_dot = u (4.22)
     a = math.exp(-dt / p.arm.joint_time_constant_s) if first_order else 0.0
     limited = joints_step(ps.q, ps.q_dot, u, dt, first_order, a, p.geom.q_min, p.geom.q_max)
     ps.joint_limited = 1.0 if limited else 0.0

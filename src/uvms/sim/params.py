@@ -33,17 +33,17 @@ from uvms.arms.zebra_zero import ZebraZero, ZebraZeroParams
 from uvms.contact import Cylinder, ForceSensorParams, Plane
 from uvms.faults import state_bounds
 from uvms.frames import Mounting, pose_in_world
-from uvms.kernels import records
-from uvms.kernels.chain import chain_jacobian, wrist_blocks
+from uvms.kernels import chain, linalg, records, zebra
 from uvms.kernels.kinematics import ARM_CHAIN, ARM_CLOSED_FORM
-from uvms.kernels.linalg import det3
-from uvms.kernels.zebra import jacobian_wrist
 from uvms.scenarios.schema import Q_STAR_DEG, PushSpec, Scenario, SurfaceSpec
 from uvms.tasks import task_from_spec
 
 __all__ = [
     "Derived",
     "Params",
+    "LOOP_JOINTS",
+    "arm_part",
+    "posture_numbers",
     "build_params",
     "build_surface",
     "sensor_params",
@@ -195,7 +195,7 @@ def _t(a: object) -> tuple[float, ...]:
     return tuple(float(v) for v in np.ravel(np.asarray(a, dtype=float)))
 
 
-_LOOP_JOINTS = 6  # the loop's arm: six joints (the log's q1..q6, u1..u6)
+LOOP_JOINTS = 6  # the loop's arm: six joints (the log's q1..q6, u1..u6)
 
 
 def _chain_of(s: Scenario, arm: Arm) -> ChainParams | None:
@@ -205,32 +205,43 @@ def _chain_of(s: Scenario, arm: Arm) -> ChainParams | None:
         return None
     if not isinstance(arm, UrdfArm):
         raise ValueError(f"arm: expected a ZebraZero or a UrdfArm, got {type(arm).__name__}")
-    if arm.n != _LOOP_JOINTS:
+    if arm.n != LOOP_JOINTS:
         raise ValueError(
             f"arm.urdf: the chain in {arm.path} has {arm.n} joints; the loop runs "
-            f"{_LOOP_JOINTS}-joint arms"
+            f"{LOOP_JOINTS}-joint arms"
         )
     return check_fits(s, arm)  # (uvms.arms.select: joint counts, law, orientation)
 
 
-def _arm_geometry(arm: Arm, cp: ChainParams | None, q_star: np.ndarray):  # noqa: ANN202
-    """(geom, chain record, arm_kind, w*): the arm's part of the parameter record.
+def arm_part(arm: Arm, cp: ChainParams | None):  # noqa: ANN201
+    """(geom, chain record, arm_kind): the arm's part of the parameter record.
 
     The Zebra-Zero (cp None): its :class:`ZebraZeroParams`, a zero chain record. A
     :class:`UrdfArm`: its chain ``cp`` in ``p.chain``, its limits in ``p.geom`` (whose
     lengths L1..L3, the Zebra-Zero's defaults, then go unread).
-    w* = |det J11(q*)| (6.3), J11 the wrist point's Jacobian on the first three joints.
     """
     if cp is None:
-        P = arm.params
-        J11 = jacobian_wrist(np.asarray(q_star, dtype=float), P.L1, P.L2)[0]
-        chain = records.zeros(chain_record_dtype(_LOOP_JOINTS))
-        return P, chain, ARM_CLOSED_FORM, abs(det3(J11))
-    J_p, J_e = np.zeros((6, cp.n)), np.zeros((6, cp.n))
-    chain_jacobian(np.asarray(q_star, dtype=float), *cp.kernel_args(), J_p, J_e)
-    J11 = wrist_blocks(J_p)[0]
-    geom = ZebraZeroParams(q_min=arm.q_min, q_max=arm.q_max)
-    return geom, cp.record(), ARM_CHAIN, abs(det3(J11))
+        return arm.params, records.zeros(chain_record_dtype(LOOP_JOINTS)), ARM_CLOSED_FORM
+    return ZebraZeroParams(q_min=arm.q_min, q_max=arm.q_max), cp.record(), ARM_CHAIN
+
+
+def posture_numbers(arm: Arm, cp: ChainParams | None, q_star: np.ndarray):  # noqa: ANN201
+    """(w*, R_be* 9-tuple, x_e_b* 3-tuple m) at the preferred posture q* (6,) rad (4.50, 6.3).
+
+    w* = |det J11(q*)| (m^3), J11 the wrist point's Jacobian on the first three joints, from
+    the closed form (cp None, :func:`uvms.kernels.zebra.jacobian_wrist`) or the chain ``cp``
+    (:func:`uvms.kernels.chain.chain_jacobian`); R_be*, x_e_b* the tool's pose in b. The
+    kernels are called through their modules, so that ``jit_disabled`` reaches them.
+    """
+    q = np.ascontiguousarray(q_star, dtype=float)
+    if cp is None:
+        J11 = zebra.jacobian_wrist(q, arm.params.L1, arm.params.L2)[0]
+    else:
+        J_p, J_e = np.zeros((6, cp.n)), np.zeros((6, cp.n))
+        chain.chain_jacobian(q, *cp.kernel_args(), J_p, J_e)
+        J11 = chain.wrist_blocks(J_p)[0]
+    T = arm.fk(q)
+    return float(abs(linalg.det3(J11))), _t(T[:3, :3]), _t(T[:3, 3])
 
 
 def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
@@ -247,8 +258,8 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
     q0, eta0, T_we0, _, q_star = run_start(s, arm, mounting)
     surface = build_surface(s.surface)
     sensor = sensor_params(s)
-    P, chain, arm_kind, w_star = _arm_geometry(arm, cp, q_star)
-    T_be_star = arm.fk(q_star)
+    P, chain_record, arm_kind = arm_part(arm, cp)
+    w_star, R_be_star, x_e_b_star = posture_numbers(arm, cp, q_star)
     point = normal = fallback = _Z3
     radius = 0.0
     if isinstance(surface, Plane):
@@ -271,7 +282,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
         circle_axis=normal if isinstance(surface, Cylinder) else _Z3,
         circle_angle=(1.0 if t.direction == "ccw" else -1.0) * 2 * math.pi * t.turns,
         qd_max=_t(np.radians(np.resize(np.array(s.arm.qd_max_deg_s, dtype=float), arm.n))),
-        w_star=w_star, R_be_star=_t(T_be_star[:3, :3]), x_e_b_star=_t(T_be_star[:3, 3]),
+        w_star=w_star, R_be_star=R_be_star, x_e_b_star=x_e_b_star,
         align_a=math.exp(-s.vehicle.period_s / s.vehicle.alignment_filter_s),
         bounds=state_bounds(s.stability), arm_kind=arm_kind,
     )  # fmt: skip
@@ -279,7 +290,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
         {
             "arm": s.arm, "vehicle": s.vehicle, "rov": s.rov, "nomad": s.nomad,
             "sensor": s.sensor, "task": s.task, "surface": s.surface, "stability": s.stability,
-            "geom": P, "mount": mounting, "d": derived, "chain": chain,
+            "geom": P, "mount": mounting, "d": derived, "chain": chain_record,
         }
     )  # fmt: skip
     pushes = records.array_of(s.pushes, PushSpec())
