@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from uvms.kernels import orientation, reaction, zebra
+from uvms.kernels.records import floats
 
 __all__ = [
     "skew",
@@ -100,7 +101,7 @@ def _mat9(R: np.ndarray) -> tuple[float, ...]:
     R = np.asarray(R, dtype=float)
     if R.shape != (3, 3):
         raise ValueError(f"R: expected a (3, 3) matrix, got shape {R.shape}")
-    return tuple(float(v) for v in R.ravel())
+    return floats(R)
 
 
 def rot_to_rpy(R: np.ndarray, branch: int = 0) -> np.ndarray:
@@ -234,7 +235,7 @@ def transport_wrench(wrench_a: np.ndarray, R_ia: np.ndarray, x_a_i: np.ndarray) 
     x = np.asarray(x_a_i, dtype=float)
     if x.shape != (3,):
         raise ValueError(f"x_a_i: expected shape (3,), got {x.shape}")
-    f_i, m_i = reaction.tau_e(_mat9(R_ia), tuple(float(v) for v in x), tuple(float(v) for v in w))
+    f_i, m_i = reaction.tau_e(_mat9(R_ia), floats(x), floats(w))
     return np.array([*f_i, *m_i])
 
 

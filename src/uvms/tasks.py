@@ -23,6 +23,7 @@ from uvms import _validate
 from uvms.kernels import chain as chain_kernels
 from uvms.kernels import records
 from uvms.kernels import tasks as task_kernels
+from uvms.kernels.records import floats
 from uvms.scenarios.schema import TaskSpec, TimingSpec
 
 __all__ = [
@@ -51,15 +52,6 @@ class Reference(NamedTuple):
     omega_w: np.ndarray
 
 
-def _t3(v) -> tuple[float, float, float]:
-    a = np.asarray(v, dtype=float).reshape(3)
-    return (float(a[0]), float(a[1]), float(a[2]))
-
-
-def _t9(R) -> tuple:
-    return tuple(float(v) for v in np.asarray(R, dtype=float).reshape(9))
-
-
 @dataclass(frozen=True)
 class Timing:
     """Path parameter s(t) in [0, 1] and its rate (1/s), see :class:`TimingSpec`
@@ -79,7 +71,7 @@ class Timing:
 def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rotation by ``angle`` (rad) about the unit ``axis`` (3,), Rodrigues (2.3)
     (:func:`uvms.kernels.chain.axis_rotation`); returns (3, 3)."""
-    R = chain_kernels.axis_rotation(_t3(axis), math.cos(angle), math.sin(angle))
+    R = chain_kernels.axis_rotation(floats(axis), math.cos(angle), math.sin(angle))
     return np.array(R).reshape(3, 3)
 
 
@@ -106,7 +98,7 @@ class HoldTask:
         object.__setattr__(self, "_record", records.record(TaskSpec(kind="hold")))
 
     def __call__(self, t: float) -> Reference:
-        return _reference(self._record, _t3(self.x0_w), _t9(self.R0_we), _Z3, _Z3, 0.0, t)
+        return _reference(self._record, floats(self.x0_w), floats(self.R0_we), _Z3, _Z3, 0.0, t)
 
 
 @dataclass(frozen=True, eq=False)
@@ -119,12 +111,12 @@ class LineTask:
     timing: Timing
 
     def __post_init__(self) -> None:
-        spec = TaskSpec(kind="line", displacement_m=_t3(self.displacement_w),
+        spec = TaskSpec(kind="line", displacement_m=floats(self.displacement_w),
                         timing=self.timing.spec)  # fmt: skip
         object.__setattr__(self, "_record", records.record(spec))
 
     def __call__(self, t: float) -> Reference:
-        return _reference(self._record, _t3(self.x0_w), _t9(self.R0_we), _Z3, _Z3, 0.0, t)
+        return _reference(self._record, floats(self.x0_w), floats(self.R0_we), _Z3, _Z3, 0.0, t)
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,8 +140,9 @@ class CircleTask:
         object.__setattr__(self, "_record", records.record(spec))
 
     def __call__(self, t: float) -> Reference:
-        return _reference(self._record, _t3(self.x0_w), _t9(self.R0_we), _t3(self.axis_point_w),
-                          _t3(self.axis_w), float(self.angle_rad), t)  # fmt: skip
+        return _reference(self._record, floats(self.x0_w), floats(self.R0_we),
+                          floats(self.axis_point_w), floats(self.axis_w), float(self.angle_rad),
+                          t)  # fmt: skip
 
 
 def force_reference(force_n: float, ramp_s: float, t: float) -> tuple[float, float]:

@@ -25,6 +25,7 @@ import numpy as np
 from uvms import _validate
 from uvms.arms.base import Point
 from uvms.kernels import zebra
+from uvms.kernels.records import floats
 from uvms.spatial import make_transform, shift_jacobian
 
 __all__ = ["ZebraZeroParams", "ZebraZero", "zebra_zero", "wrist_ik"]
@@ -211,8 +212,7 @@ def wrist_ik(
     lo, hi = params.q_min[3:], params.q_max[3:]
     prev = 0.5 * (lo + hi) if q_o_prev is None else _validate.vector("q_o_prev", q_o_prev, 3)
     ok, q4, q5, q6 = zebra.wrist_ik(
-        tuple(float(v) for v in R_bp.ravel()), *(float(v) for v in q_p),
-        *(float(v) for v in prev), *(float(v) for v in lo), *(float(v) for v in hi),
+        floats(R_bp), *floats(q_p), *floats(prev), *floats(lo), *floats(hi),
     )  # fmt: skip
     if not ok:
         raise ValueError("R_bp: no wrist solution (q4, q5, q6) within the joint limits")

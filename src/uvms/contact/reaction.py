@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from uvms.kernels import reaction as reaction_kernels
+from uvms.spatial import transport_wrench
 
 __all__ = ["wrench_on_vehicle", "planar_wrench"]
 
@@ -29,11 +29,8 @@ def wrench_on_vehicle(
     the origin of v (N, N m). Any frame can stand for e: for the sensor's reading pass
     ``R_vp`` and ``v_x_p`` (the wrist frame and centre).
     """
-    R = tuple(float(v) for v in np.asarray(R_ve, dtype=float).reshape(9))
-    x = tuple(float(v) for v in np.asarray(x_e_v, dtype=float).reshape(3))
-    w = tuple(float(v) for v in np.concatenate((np.ravel(f_e), np.ravel(m_e))).astype(float))
-    f_v, m_v = reaction_kernels.tau_e(R, x, w)
-    return np.array([*f_v, *m_v])
+    w = np.concatenate((np.ravel(f_e), np.ravel(m_e))).astype(float)
+    return transport_wrench(w, R_ve, x_e_v)  # the kernel uvms.kernels.reaction.tau_e
 
 
 def planar_wrench(tau_E: np.ndarray) -> np.ndarray:

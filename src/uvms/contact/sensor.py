@@ -25,6 +25,7 @@ from uvms import _validate
 from uvms.kernels import contact as contact_kernels
 from uvms.kernels import records
 from uvms.kernels import sensor as sensor_kernels
+from uvms.kernels.records import floats
 from uvms.scenarios.schema import SensorSpec
 
 __all__ = [
@@ -50,13 +51,8 @@ def contact_wrench_in_wrist(
     ``m_p = p_x_c x f_p``: the force taken about c, carried to the origin of p, by the kernel
     :func:`uvms.kernels.contact.wrench_wrist`.
     """
-    R = tuple(float(v) for v in np.asarray(R_wp, dtype=float).reshape(9))
-    return np.array(contact_kernels.wrench_wrist(R, _t3(x_p_w), _t3(x_c_w), _t3(force_w)))
-
-
-def _t3(v) -> tuple[float, float, float]:
-    a = np.asarray(v, dtype=float).reshape(3)
-    return (float(a[0]), float(a[1]), float(a[2]))
+    R = floats(R_wp, 9)
+    return np.array(contact_kernels.wrench_wrist(R, floats(x_p_w), floats(x_c_w), floats(force_w)))
 
 
 def _saturation(value: object) -> np.ndarray:
@@ -189,7 +185,7 @@ def sensor_init(
     t0 = _validate.finite_scalar("t0", t0)
     w0 = np.zeros(6) if wrench_p0 is None else _validate.vector("wrench_p0", wrench_p0, 6)
     ss = sensor_kernels.init_sensor_state()
-    sensor_kernels.sensor_init(ss, params._record, params._limit, tuple(float(v) for v in w0),
+    sensor_kernels.sensor_init(ss, params._record, params._limit, floats(w0),
                                t0)  # fmt: skip
     return _state_of(ss, np.random.PCG64(params.seed).state)
 
@@ -233,7 +229,7 @@ def sensor_step(
     noise = np.random.Generator(bit_gen).standard_normal((1, 6))  # this sample's draw
     ss = _record_of(state)
     sensor_kernels.sensor_step(ss, params._record, params._limit, params._a,
-                               tuple(float(v) for v in w), t, noise)  # fmt: skip
+                               floats(w), t, noise)  # fmt: skip
     if ss.noise_i == 0.0:  # not taken: the filter would overflow (state and noise kept)
         return ForceReading(state.output, state.saturated, False, True), state
     new_state = _state_of(ss, bit_gen.state)

@@ -19,6 +19,7 @@ import numpy as np
 
 from uvms import _validate
 from uvms.kernels import contact as kernel
+from uvms.kernels.records import floats
 
 _NO_FALLBACK = (0.0, 0.0, 0.0)
 
@@ -53,8 +54,8 @@ def _query(kind: int, point, normal, radius: float, fallback, x_w: object):
     """(d, closest, n) of :func:`uvms.kernels.contact.surface_point` at one point (3,) or at
     each of a stack (N, 3): shapes () / (N,), (3,) / (N, 3), (3,) / (N, 3)."""
     x = _points(x_w)
-    args = (kind, tuple(point), tuple(normal), float(radius), tuple(fallback))
-    rows = [kernel.surface_point(*args, tuple(float(v) for v in xi)) for xi in x.reshape(-1, 3)]
+    args = (kind, floats(point), floats(normal), float(radius), floats(fallback))
+    rows = [kernel.surface_point(*args, floats(xi)) for xi in x.reshape(-1, 3)]
     d = np.array([r[0] for r in rows])
     closest = np.array([r[1] for r in rows]).reshape(x.shape)
     n = np.array([r[2] for r in rows]).reshape(x.shape)

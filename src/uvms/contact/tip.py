@@ -21,6 +21,7 @@ import numpy as np
 from uvms import _validate
 from uvms.contact.surfaces import Cylinder, Plane, Surface
 from uvms.kernels import contact as contact_kernels
+from uvms.kernels.records import floats
 
 __all__ = ["CompliantTip", "Contact", "contact"]
 
@@ -71,13 +72,13 @@ def contact(tip: CompliantTip, surface: Surface, x_rigid_w: np.ndarray) -> Conta
     x = _validate.vector("x_rigid_w", x_rigid_w, 3)
     z3 = (0.0, 0.0, 0.0)
     if isinstance(surface, Plane):
-        geometry = (contact_kernels.PLANE, _t3(surface.point), _t3(surface.normal_w), 0.0, z3)
+        geometry = (contact_kernels.PLANE, floats(surface.point), floats(surface.normal_w), 0.0, z3)
     elif isinstance(surface, Cylinder):
-        geometry = (contact_kernels.CYLINDER, _t3(surface.point), _t3(surface.axis),
-                    float(surface.radius), _t3(surface.fallback_normal))  # fmt: skip
+        geometry = (contact_kernels.CYLINDER, floats(surface.point), floats(surface.axis),
+                    float(surface.radius), floats(surface.fallback_normal))  # fmt: skip
     else:
         raise ValueError(f"surface: expected a Plane or a Cylinder, got {type(surface).__name__}")
-    delta, x_tip, force = contact_kernels.contact(*geometry, float(tip.stiffness), _t3(x))
+    delta, x_tip, force = contact_kernels.contact(*geometry, float(tip.stiffness), floats(x))
     x_tip, force = np.array(x_tip), np.array(force)
     in_contact = delta > 0.0
     n = force / (tip.stiffness * delta) if in_contact else np.zeros(3)  # K delta n / (K delta)
@@ -85,8 +86,3 @@ def contact(tip: CompliantTip, surface: Surface, x_rigid_w: np.ndarray) -> Conta
         a.setflags(write=False)
     return Contact(delta=float(delta), force_w=force, x_tip_w=x_tip, normal_w=n,
                    in_contact=bool(in_contact))  # fmt: skip
-
-
-def _t3(v) -> tuple[float, float, float]:
-    a = np.asarray(v, dtype=float).reshape(3)
-    return (float(a[0]), float(a[1]), float(a[2]))

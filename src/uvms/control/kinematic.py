@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from uvms.kernels import coupled, frames, orientation
+from uvms.kernels.records import floats
 
 __all__ = [
     "dls_solve",
@@ -23,16 +24,6 @@ __all__ = [
     "rpy_to_omega",
     "tangent_frame",
 ]
-
-
-def _t9(R) -> tuple:
-    """A (3, 3) rotation as the row-major 9-tuple of the kernels."""
-    return tuple(float(v) for v in np.asarray(R, dtype=float).reshape(9))
-
-
-def _t3(v) -> tuple:
-    a = np.asarray(v, dtype=float).reshape(3)
-    return (float(a[0]), float(a[1]), float(a[2]))
 
 
 def dls_solve(
@@ -62,32 +53,32 @@ def wrap_angle(a: float | np.ndarray) -> float | np.ndarray:
 def rpy_error(R_we: np.ndarray, R_we_d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """RPY error (4.44) ``(e_phi, phi, phi_d)``, (3,) rad each, of
     :func:`uvms.kernels.orientation.rpy_error` (the short way round, nearest branch)."""
-    e, phi, phi_d = orientation.rpy_error(_t9(R_we), _t9(R_we_d))
+    e, phi, phi_d = orientation.rpy_error(floats(R_we), floats(R_we_d))
     return np.array(e), np.array(phi), np.array(phi_d)
 
 
 def quaternion_error(R_we: np.ndarray, R_we_d: np.ndarray) -> np.ndarray:
     """Orientation error ``2 delta eps`` of ``Q_d Q^-1`` (world frame), (3,) rad
     (:func:`uvms.kernels.orientation.quaternion_error`)."""
-    return np.array(orientation.quaternion_error(_t9(R_we), _t9(R_we_d)))
+    return np.array(orientation.quaternion_error(floats(R_we), floats(R_we_d)))
 
 
 def rotation_angle(R_we: np.ndarray, R_we_d: np.ndarray) -> float:
     """Angle (rad, in [0, pi]) of ``R_we^T R_we_d`` (:func:`uvms.kernels.orientation`)."""
-    return float(orientation.rotation_angle(_t9(R_we), _t9(R_we_d)))
+    return float(orientation.rotation_angle(floats(R_we), floats(R_we_d)))
 
 
 def rpy_to_omega(rpy: np.ndarray) -> np.ndarray:
     """``E(rpy)`` (3, 3) with ``omega = E rpy_dot``, the inverse of ``J_R`` of (2.20)
     (:func:`uvms.kernels.orientation.rpy_to_omega`)."""
-    return np.array(orientation.rpy_to_omega(_t3(rpy))).reshape(3, 3)
+    return np.array(orientation.rpy_to_omega(floats(rpy))).reshape(3, 3)
 
 
 def tangent_frame(normal_in_w: np.ndarray) -> np.ndarray:
     """Rotation R_wr (3, 3) of a frame r with z along ``normal_in_w`` (w) (5.2-5.5), by
     :func:`uvms.kernels.frames.tangent_frame`. ValueError when the vector is zero or not
     finite."""
-    R, ok = frames.tangent_frame(_t3(normal_in_w))
+    R, ok = frames.tangent_frame(floats(normal_in_w))
     if not ok:
         raise ValueError(f"normal_in_w: expected a finite non-zero vector, got {normal_in_w!r}")
     return np.array(R).reshape(3, 3)

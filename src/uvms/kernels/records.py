@@ -29,6 +29,7 @@ import numpy as np
 
 __all__ = [
     "dtype_of", "record", "zeros", "array_of", "choices", "choice_index", "codes", "compose",
+    "floats",
 ]  # fmt: skip
 
 
@@ -47,6 +48,16 @@ def choice_index(cls: type, name: str, value: str) -> int:
     if options is None or value not in options:
         raise ValueError(f"{name}: expected one of {options}, got {value!r}")
     return options.index(value)
+
+
+def floats(a: object, size: int | None = None) -> tuple[float, ...]:
+    """``a`` flattened (row-major) to the tuple of Python floats the kernels take: a 3-vector
+    as a 3-tuple, a (3, 3) matrix as a row-major 9-tuple. ``size``: the number of entries
+    expected (ValueError otherwise)."""
+    v = np.asarray(a, dtype=float).ravel()
+    if size is not None and v.size != size:
+        raise ValueError(f"expected {size} values, got {v.size}")
+    return tuple(v.tolist())
 
 
 def codes(cls: type, name: str, *values: str) -> tuple[int, ...]:

@@ -35,6 +35,7 @@ from uvms.faults import state_bounds
 from uvms.frames import Mounting, pose_in_world
 from uvms.kernels import chain, linalg, records, zebra
 from uvms.kernels.kinematics import ARM_CHAIN, ARM_CLOSED_FORM
+from uvms.kernels.records import floats
 from uvms.scenarios.schema import Q_STAR_DEG, PushSpec, Scenario, SurfaceSpec
 from uvms.tasks import task_from_spec
 
@@ -191,10 +192,6 @@ class Params(NamedTuple):
     w_star: float
 
 
-def _t(a: object) -> tuple[float, ...]:
-    return tuple(float(v) for v in np.ravel(np.asarray(a, dtype=float)))
-
-
 LOOP_JOINTS = 6  # the loop's arm: six joints (the log's q1..q6, u1..u6)
 
 
@@ -241,7 +238,7 @@ def posture_numbers(arm: Arm, cp: ChainParams | None, q_star: np.ndarray):  # no
         chain.chain_jacobian(q, *cp.kernel_args(), J_p, J_e)
         J11 = chain.wrist_blocks(J_p)[0]
     T = arm.fk(q)
-    return float(abs(linalg.det3(J11))), _t(T[:3, :3]), _t(T[:3, 3])
+    return float(abs(linalg.det3(J11))), floats(T[:3, :3]), floats(T[:3, 3])
 
 
 def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
@@ -263,25 +260,25 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
     point = normal = fallback = _Z3
     radius = 0.0
     if isinstance(surface, Plane):
-        point, normal = _t(surface.point), _t(surface.normal_w)
+        point, normal = floats(surface.point), floats(surface.normal_w)
     elif isinstance(surface, Cylinder):
-        point, normal, radius = _t(surface.point), _t(surface.axis), float(surface.radius)
-        fallback = _t(surface.fallback_normal)
+        point, normal, radius = floats(surface.point), floats(surface.axis), float(surface.radius)
+        fallback = floats(surface.fallback_normal)
     t = s.task
     T = sensor.time_constant
     derived = Derived(
         dt=dt, n_arm=n_arm, n_veh=n_veh, n_ticks=n_ticks, tip_stiffness=s.tip_stiffness,
-        q0=_t(q0), eta0=_t(eta0),
+        q0=floats(q0), eta0=floats(eta0),
         surface_point=point, surface_normal=normal, surface_radius=radius,
         surface_fallback=fallback,
-        sensor_limit=_t(sensor.saturation),
+        sensor_limit=floats(sensor.saturation),
         sensor_a=math.exp(-1.0 / (sensor.sample_rate_hz * T)) if T > 0.0 else 0.0,
         nomad_exp=math.exp(-dt / s.nomad.tau_s), nomad_expm1=math.expm1(-dt / s.nomad.tau_s),
-        x0=_t(T_we0[:3, 3]), R0=_t(T_we0[:3, :3]),
+        x0=floats(T_we0[:3, 3]), R0=floats(T_we0[:3, :3]),
         circle_point=point if isinstance(surface, Cylinder) else _Z3,
         circle_axis=normal if isinstance(surface, Cylinder) else _Z3,
         circle_angle=(1.0 if t.direction == "ccw" else -1.0) * 2 * math.pi * t.turns,
-        qd_max=_t(np.radians(np.resize(np.array(s.arm.qd_max_deg_s, dtype=float), arm.n))),
+        qd_max=floats(np.radians(np.resize(np.array(s.arm.qd_max_deg_s, dtype=float), arm.n))),
         w_star=w_star, R_be_star=R_be_star, x_e_b_star=x_e_b_star,
         align_a=math.exp(-s.vehicle.period_s / s.vehicle.alignment_filter_s),
         bounds=state_bounds(s.stability), arm_kind=arm_kind,

@@ -29,6 +29,7 @@ import numpy as np
 from uvms import _validate
 from uvms.kernels import linalg, records
 from uvms.kernels import nomad as nomad_kernels
+from uvms.kernels.records import floats
 
 __all__ = ["NomadParams", "NomadState", "nomad_step", "rov_emulation_command"]
 
@@ -106,5 +107,4 @@ def rov_emulation_command(R_wv: np.ndarray, nu: np.ndarray) -> np.ndarray:
     if not (np.allclose(R_wv[2], [0.0, 0.0, 1.0]) and np.allclose(R_wv[:, 2], [0.0, 0.0, 1.0])):
         raise ValueError("R_wv: must be a rotation about z (z_v parallel to z_w), as in (D.1)")
     nu = _validate.vector("nu", nu, 3)
-    R = tuple(float(v) for v in R_wv.reshape(9))
-    return np.array(linalg.mv(R, (float(nu[0]), float(nu[1]), float(nu[2]))))
+    return np.array(linalg.mv(floats(R_wv, 9), floats(nu, 3)))
