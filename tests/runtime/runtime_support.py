@@ -73,14 +73,15 @@ def cfg():
 
 
 def started_plant(setup, cfg, cls=None):
-    """A PlantNode on a bus with peers 'arm' and 'vehicle' already heard, started at t = 0."""
+    """A PlantNode on a bus with peers 'arm' and 'vehicle' heard and running (the start
+    barrier), started at t = 0."""
     from uvms.runtime.plant_node import PlantNode
 
     clock, bus = FakeClock(10**9), MemoryBus()
     node = (cls or PlantNode)(cfg, setup, bus.transport("plant"), clock)
     arm, veh = Peer(bus, "arm", clock), Peer(bus, "vehicle", clock)
-    arm.send("heartbeat", Heartbeat(Heartbeat.WAITING))
-    veh.send("heartbeat", Heartbeat(Heartbeat.WAITING))
+    arm.send("heartbeat", Heartbeat(Heartbeat.RUNNING))
+    veh.send("heartbeat", Heartbeat(Heartbeat.RUNNING))
     node.start()
     return node, clock, arm, veh
 

@@ -25,11 +25,11 @@ def test_lockstep_nodes_follow_the_in_process_run(setup_1s, tmp_path):
         n: cls(cfg, setup_1s, bus.transport(n), clock, tmp_path / n)
         for n, cls in (("plant", PlantNode), ("arm", ArmNode), ("vehicle", VehicleNode))
     }
-    for n in ("arm", "vehicle"):
+    for n in ("plant", "arm", "vehicle"):
         nodes[n].heartbeat(clock.now_ns())
-    nodes["plant"].start()
-    nodes["arm"].start()
+    nodes["arm"].start()  # each controller has heard its peers, and says RUNNING
     nodes["vehicle"].start()
+    nodes["plant"].start()  # the barrier: both run
     while not nodes["plant"].finished:
         nodes["plant"].iterate()
         nodes["arm"].iterate(0.0)

@@ -5,8 +5,10 @@ deadlines and re-phases without a burst."""
 from __future__ import annotations
 
 import numpy as np
-from runtime_support import started_plant
+import pytest
+from runtime_support import Peer, started_plant, with_
 
+from uvms.runtime.clock import FakeClock
 from uvms.runtime.messages import (
     MAX_DATAGRAM,
     MAX_FRAMES,
@@ -14,7 +16,9 @@ from uvms.runtime.messages import (
     FaultReset,
     Heartbeat,
     JointVelocityCommand,
+    MsgType,
 )
+from uvms.runtime.transport import MemoryBus
 from uvms.vehicles import Rov3Params, rk4_step, rov3
 
 
@@ -185,3 +189,31 @@ def test_deadlines_do_not_drift_and_a_stall_re_phases_without_a_burst(setup_1s, 
     assert node.k == k + 21 and node.stats.rephases == 1
     # tick k + i was (21 - i) ms late: those more than an arm period (7 ms) late are overruns
     assert node.stats.overruns == 13
+
+
+class _TickingClock(FakeClock):
+    """A fake clock that moves 1 ms each time it is read (a wait loop on it ends)."""
+
+    def now_ns(self) -> int:
+        self.t_ns += 1_000_000
+        return self.t_ns
+
+
+def test_the_plant_starts_only_once_every_peer_runs(setup_1s, cfg):
+    """The start barrier: a peer heard but still connecting to its own peers (heartbeat
+    WAITING) holds the plant's epoch back, and the error names that peer; once both say
+    RUNNING, the plant starts."""
+    from uvms.runtime.plant_node import PlantNode
+
+    clock, bus = _TickingClock(10**9), MemoryBus()
+    node = PlantNode(with_(cfg, wait_peers_s=0.05), setup_1s, bus.transport("plant"), clock)
+    arm, veh = Peer(bus, "arm", clock), Peer(bus, "vehicle", clock)
+    arm.send("heartbeat", Heartbeat(Heartbeat.RUNNING))
+    veh.send("heartbeat", Heartbeat(Heartbeat.WAITING))
+    with pytest.raises(RuntimeError, match=r"^plant: vehicle not running in 0.05 s$"):
+        node.start()
+    assert node.epoch_ns is None
+    veh.send("heartbeat", Heartbeat(Heartbeat.RUNNING))
+    node.start()
+    assert node.epoch_ns is not None
+    assert {h.type for h, _ in arm.received()} >= {MsgType.JOINT_STATE}  # tick 0 went out

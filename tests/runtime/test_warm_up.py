@@ -64,9 +64,9 @@ def test_the_plant_node_compiles_before_its_epoch(cfg, monkeypatch):
     at_wait = {}
     wait = PlantNode.wait_for_peers
 
-    def wait_and_count(self):
+    def wait_and_count(self, running=False):
         at_wait.update(_signatures())  # the last moment before the epoch
-        return wait(self)
+        return wait(self, running)
 
     monkeypatch.setattr(PlantNode, "wait_for_peers", wait_and_count)
     node, clock, arm, veh = started_plant(setup, cfg)

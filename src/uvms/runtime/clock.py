@@ -68,6 +68,12 @@ class LoopStats:
         self.starts.append(start_ns)
         self.lateness.append(start_ns - deadline_ns)
 
+    def arrays(self, prefix: str = "") -> dict[str, np.ndarray]:
+        """Per iteration (int64, ns): ``start_ns`` (the loop's monotonic clock) and
+        ``lateness_ns`` (start less deadline), keys prefixed with ``prefix``."""
+        return {f"{prefix}start_ns": np.frombuffer(self.starts, dtype=np.int64),
+                f"{prefix}lateness_ns": np.frombuffer(self.lateness, dtype=np.int64)}  # fmt: skip
+
     def summary(self) -> dict[str, float | int | None]:
         """period_mean_s, jitter_p50_s, jitter_p99_s, jitter_max_s (of |lateness|; None
         without samples, period_mean_s None under two), iterations, overruns, rephases."""
@@ -112,6 +118,12 @@ class ComputeStats:
 
     def add(self, duration_ns: int) -> None:
         self.ns.append(int(duration_ns))
+
+    def arrays(self, prefix: str = "") -> dict[str, np.ndarray]:
+        """Per computation (int64, ns): ``compute_ns`` (wall) and ``compute_cpu_ns`` (the
+        thread's CPU time; empty where only :meth:`add` was used)."""
+        return {f"{prefix}compute_ns": np.frombuffer(self.ns, dtype=np.int64),
+                f"{prefix}compute_cpu_ns": np.frombuffer(self.cpu_ns, dtype=np.int64)}  # fmt: skip
 
     def summary(self) -> dict[str, float | int | None]:
         """compute_p50_s, compute_p99_s, compute_max_s (s; None without samples),

@@ -47,6 +47,7 @@ class ControllerNode(Node):
         self.wait_for_peers()
         self.watch_from_ns = self.clock.now_ns()
         self.hb_state = Heartbeat.RUNNING
+        self.send(Heartbeat(self.hb_state))  # now: the plant starts on it (its barrier)
 
     def iterate(self, timeout_s: float | None = None) -> None:
         """Wait for messages (at most until the next heartbeat), compute on a new state."""

@@ -16,7 +16,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from uvms.atomic import write_text_atomic
+import numpy as np
+
+from uvms.atomic import atomic_path, write_text_atomic
 from uvms.runtime import strict_json
 from uvms.runtime.auth import read_key
 from uvms.runtime.clock import ComputeStats, LoopStats, MonotonicClock
@@ -208,15 +210,25 @@ class Node:
             if now_ns >= self.hb_next_ns:  # fell behind: skip the missed beats, keep the grid
                 self.hb_next_ns += ((now_ns - self.hb_next_ns) // self.T_ns + 1) * self.T_ns
 
-    def wait_for_peers(self) -> None:
-        """Heartbeat until every peer has been heard (``wait_peers_s``), else RuntimeError."""
+    def wait_for_peers(self, running: bool = False) -> None:
+        """Heartbeat until every peer has been heard (``wait_peers_s``), else RuntimeError.
+        running: until every peer's heartbeat says RUNNING too, that is, each has heard all
+        of its own peers and waits on the state: the plant's start barrier (a controller
+        still connecting when the first states come would let the command watchdog latch;
+        measured: an arm 67 ms late at a 1 ms period latched it at t = 24 ms)."""
         t_end = self.clock.now_ns() + round(self.cfg.wait_peers_s * 1e9)
-        while not all(self.last_heard[p] is not None for p in self.peers):
+
+        def waiting() -> list[str]:
+            return [p for p in self.peers if self.last_heard[p] is None
+                    or (running and self.peer_state[p] != Heartbeat.RUNNING)]  # fmt: skip
+
+        while missing := waiting():
             now = self.clock.now_ns()
             if now > t_end or self.stop:
-                missing = [p for p in self.peers if self.last_heard[p] is None]
-                raise RuntimeError(f"{self.name}: no word from {', '.join(missing)} in "
-                                   f"{self.cfg.wait_peers_s} s")  # fmt: skip
+                unheard = [p for p in missing if self.last_heard[p] is None]
+                why = (f"no word from {', '.join(unheard)}" if unheard
+                       else f"{', '.join(missing)} not running")  # fmt: skip
+                raise RuntimeError(f"{self.name}: {why} in {self.cfg.wait_peers_s} s")
             self.heartbeat(now)
             self.keep_realtime(now)
             self.poll(0.002)
@@ -246,9 +258,18 @@ class Node:
             "send_errors": getattr(self.tr, "send_errors", 0),
         }
 
+    def tick_arrays(self) -> dict:
+        """Each tick's start, lateness and compute time (ns; :meth:`LoopStats.arrays`,
+        :meth:`ComputeStats.arrays`): what timing.json summarises, for finding a pattern
+        such as a stall that comes once a second."""
+        return {**self.stats.arrays(), **self.compute_stats.arrays()}
+
     def write_timing(self) -> None:
+        """timing.json, and ticks.npz (:meth:`tick_arrays`), each written whole."""
         if self.out_dir is not None:
             write_text_atomic(self.out_dir / "timing.json", strict_json.dumps(self.timing()))
+            with atomic_path(self.out_dir / "ticks.npz") as tmp, tmp.open("wb") as f:
+                np.savez(f, **self.tick_arrays())
 
     def close(self) -> None:
         self.write_timing()

@@ -229,8 +229,8 @@ class PlantNode(Node):
 
     # -- the real-time loop -----------------------------------------------------------------
     def start(self) -> None:
-        """Wait for the peers, then set the epoch and publish the state at tick 0."""
-        self.wait_for_peers()
+        """Wait until the peers run, then set the epoch and publish the state at tick 0."""
+        self.wait_for_peers(running=True)
         now = self.clock.now_ns()
         self.epoch_ns = self.watch_from_ns = now
         self.hb_state = Heartbeat.RUNNING

@@ -121,3 +121,8 @@ class VehicleNode(ControllerNode):
         d = super().timing()
         d["controller"] = {**self.ctl_stats.summary(), **self.ctl_compute.summary()}
         return d
+
+    def tick_arrays(self) -> dict:
+        """As the base's, and the controller's own, prefixed ``controller_``."""
+        return {**super().tick_arrays(), **self.ctl_stats.arrays("controller_"),
+                **self.ctl_compute.arrays("controller_")}  # fmt: skip
