@@ -40,6 +40,15 @@ def test_lockstep_nodes_follow_the_in_process_run(setup_1s, tmp_path):
         assert nodes[n].stop and nodes[n].finished
         nodes[n].end()
     assert nodes["plant"].late_commands == 0
+    for n, node in nodes.items():  # ticks.npz: what timing.json summarises, tick by tick
+        z = np.load(tmp_path / n / "ticks.npz")
+        summary = node.timing()
+        assert z["start_ns"].size == z["lateness_ns"].size == summary["iterations"] > 0
+        assert np.array_equal(z["start_ns"], np.frombuffer(node.stats.starts, dtype=np.int64))
+        assert z["compute_ns"].size == summary["compute_samples"] > 0
+        assert np.percentile(np.abs(z["lateness_ns"]), 99) * 1e-9 == summary["jitter_p99_s"]
+    z = np.load(tmp_path / "vehicle" / "ticks.npz")
+    assert z["controller_start_ns"].size == nodes["vehicle"].timing()["controller"]["iterations"]
     assert not [e for e in nodes["plant"].faults.events if e["active"]]
     got = merge_rows(tmp_path, setup_1s, True, "")
     ref = simulate(setup_1s.scenario)

@@ -22,8 +22,11 @@ def test_one_case_reports_jitter_compute_overruns_and_what_the_os_granted(tmp_pa
     assert {"sched_fifo", "cpus", "mlock", "busy_wait_s", "why_not", "gc_frozen_objects"} <= set(rt)
     assert rt["gc_frozen_objects"] > 1000
     assert (rt["sched_fifo"] == 10) or "sched_fifo" in rt["why_not"]  # granted, or why not
+    m = c["machine"]  # the probe beside the case: it ran the whole case, 5 ms apart
+    assert m is not None and m["wakeups"] * 0.005 >= 1.0 and m["sched_fifo"] in (0, 50)
+    assert isinstance(c["plant_stalls"], int)
     table = format_runtime_table(r)
-    assert "udp-7ms-idle" in table and "granted to the arm" in table
+    assert "udp-7ms-idle" in table and "granted to the arm" in table and "the machine" in table
 
 
 def test_a_bad_duration_exits_2(capsys):

@@ -13,6 +13,10 @@ and each target of docs/runtime.md met or not:
 
 The machine and its load decide these figures: the result records the CPU count and the load
 average before each case, and the run directories stay under ``--runtime-dir`` for a look.
+Beside each case runs :mod:`uvms.bench.latency_probe`, an unrelated process at a higher
+real-time priority than the nodes: its gaps (``machine``) are the machine's, not the nodes';
+and ``plant_stalls`` counts the plant's ticks 5 ms late or more (from its ``ticks.npz``), so
+the two can be set side by side.
 """
 
 from __future__ import annotations
@@ -43,6 +47,35 @@ def _stop(procs: list[subprocess.Popen]) -> None:
         p.wait()
 
 
+def _probe(path: Path) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-I", "-m", "uvms.bench.latency_probe", str(path)])
+
+
+def _machine(probe: subprocess.Popen, path: Path) -> dict | None:
+    """Stop the probe (SIGTERM: it writes its file) and summarise it; None if it failed."""
+    from uvms.bench.latency_probe import summarise
+
+    probe.terminate()
+    try:
+        probe.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        probe.kill()
+        probe.wait()
+    return summarise(path) if probe.returncode == 0 and path.exists() else None
+
+
+def _plant_stalls(run_dir: Path) -> int | None:
+    """The plant's ticks that started 5 ms or more late (its ticks.npz), or None."""
+    import numpy as np
+
+    from uvms.bench.latency_probe import GAP_S
+
+    f = run_dir / "nodes" / "plant" / "ticks.npz"
+    if not f.exists():
+        return None
+    return int((np.load(f)["lateness_ns"] >= GAP_S * 1e9).sum())
+
+
 def _case(out: Path, transport: str, period_s: float, load: bool, duration_s: float,
           settings: dict) -> dict[str, Any]:  # fmt: skip
     from uvms.runtime.supervisor import run_up
@@ -52,11 +85,14 @@ def _case(out: Path, transport: str, period_s: float, load: bool, duration_s: fl
         "line-contact", [f"duration_s={duration_s}", f"arm.period_s={period_s}"]
     )
     load_avg = os.getloadavg()[0]
+    probe_file = out.with_name(out.name + "-probe.npz")
+    probe = _probe(probe_file)
     burners = _burners(2) if load else []
     try:
         up = run_up(s, out, transport, "uvms bench --runtime", settings)
     finally:
         _stop(burners)
+        machine = _machine(probe, probe_file)
     arm, plant = up.timing["arm"], up.timing["plant"]
     ticks = plant.get("ticks") or 0
     frac = (plant.get("overruns") or 0) / ticks if ticks else None
@@ -69,6 +105,8 @@ def _case(out: Path, transport: str, period_s: float, load: bool, duration_s: fl
         "plant": {k: plant.get(k) for k in ("jitter_p99_s", "jitter_max_s", "overruns", "ticks",
                                             "rephases", "compute_p99_s")},
         "plant_overrun_fraction": frac,
+        "plant_stalls": _plant_stalls(out),
+        "machine": machine,
         "force_settled_n": _settled(up.result),
     }  # fmt: skip
     jit_target = TARGETS["arm_jitter_p99_load_s" if load else "arm_jitter_p99_idle_s"]
@@ -145,6 +183,13 @@ def format_runtime_table(r: dict[str, Any]) -> str:
         )
         if not c["complete"]:
             lines.append(f"{'':20s} not complete: {c['reason']}")
+        m = c.get("machine")
+        if m and m["wakeups"]:
+            lines.append(
+                f"{'':20s} plant ticks >= 5 ms late: {c.get('plant_stalls')}; the machine "
+                f"(probe, SCHED_FIFO {m['sched_fifo'] or 'refused'}): {m['gaps']} gaps >= 5 ms, "
+                f"max {m['lateness_max_s'] * 1e3:.1f} ms"
+            )
     rt = next((c["arm"]["realtime"] for c in r["cases"] if c["arm"].get("realtime")), None)
     if rt is not None:
         lines.append(f"granted to the arm: {rt}")

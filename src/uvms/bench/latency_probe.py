@@ -1,0 +1,92 @@
+"""The machine's own wake-up latency, measured beside a run: is a late tick the node's doing?
+
+``python -I -m uvms.bench.latency_probe OUT.npz [PERIOD_S]`` runs until SIGTERM or SIGINT:
+it sleeps to absolute deadlines every ``PERIOD_S`` (5 ms by default, light enough not to
+change what it measures much) and records how late each wake-up came, then writes ``OUT.npz``
+whole: ``start_ns`` (monotonic clock, as the nodes' ``ticks.npz``), ``lateness_ns``, and
+``sched_fifo`` (the priority it got, 0 where refused).
+
+It asks for SCHED_FIFO 50, above the nodes' default of 10, so that the nodes cannot delay it.
+A gap it records then came from below the process scheduler: another real-time task, the
+kernel, or on a virtual machine the host not running the guest. ``uvms bench --runtime``
+runs one beside each case and reports its gaps next to the nodes' (:func:`summarise`).
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import time
+from array import array
+
+import numpy as np
+
+from uvms.atomic import atomic_path
+
+__all__ = ["PRIORITY", "summarise", "main"]
+
+PRIORITY = 50
+GAP_S = 0.005  # a wake-up this late counts as a gap
+
+
+def _fifo() -> int:
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(PRIORITY))
+        return PRIORITY
+    except (OSError, AttributeError):  # not permitted, or not offered by this system
+        return 0
+
+
+def summarise(path: str | os.PathLike[str]) -> dict:
+    """The probe's file as figures: ``sched_fifo``, ``wakeups``, ``lateness_p99_s``,
+    ``lateness_max_s``, ``gaps`` (wake-ups at least :data:`GAP_S` late) and ``gap_times_s``
+    (when the first 20 began, s from the probe's start)."""
+    z = np.load(path)
+    start, late = z["start_ns"], z["lateness_ns"]
+    if start.size == 0:
+        return {"sched_fifo": int(z["sched_fifo"]), "wakeups": 0, "lateness_p99_s": None,
+                "lateness_max_s": None, "gaps": 0, "gap_times_s": []}  # fmt: skip
+    gap = late >= GAP_S * 1e9
+    began = (start[gap] - late[gap] - start[0]) * 1e-9
+    return {
+        "sched_fifo": int(z["sched_fifo"]),
+        "wakeups": int(start.size),
+        "lateness_p99_s": float(np.percentile(late, 99) * 1e-9),
+        "lateness_max_s": float(late.max() * 1e-9),
+        "gaps": int(gap.sum()),
+        "gap_times_s": [round(float(t), 3) for t in began[:20]],
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if not 1 <= len(argv) <= 2:
+        print("usage: python -m uvms.bench.latency_probe OUT.npz [PERIOD_S]", file=sys.stderr)
+        return 2
+    period_ns = round(float(argv[1]) * 1e9) if len(argv) == 2 else 5_000_000
+    stop = []
+    for s in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(s, lambda *_: stop.append(1))
+    prio = _fifo()
+    starts, lateness = array("q"), array("q")
+    deadline = time.monotonic_ns()
+    while not stop:
+        deadline += period_ns
+        d = deadline - time.monotonic_ns()
+        if d > 0:
+            time.sleep(d * 1e-9)
+        now = time.monotonic_ns()
+        starts.append(now)
+        lateness.append(now - deadline)
+        if now - deadline > period_ns:  # came back late: keep the grid from here
+            deadline = now
+    with atomic_path(argv[0]) as tmp, tmp.open("wb") as f:
+        np.savez(f, start_ns=np.frombuffer(starts, dtype=np.int64),
+                 lateness_ns=np.frombuffer(lateness, dtype=np.int64),
+                 sched_fifo=np.int64(prio))  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

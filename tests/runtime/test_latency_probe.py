@@ -1,0 +1,48 @@
+"""The machine probe beside `uvms bench --runtime`: its summary counts what its file holds,
+and the process records until SIGTERM and then writes its file whole."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from uvms.bench.latency_probe import GAP_S, main, summarise
+
+
+def test_the_summary_counts_the_gaps_and_dates_them_from_the_probe_start(tmp_path):
+    f = tmp_path / "p.npz"
+    late = np.array([10_000, 20_000, 6_000_000, 30_000, 40_000_000, 4_999_999])
+    start = 10**12 + np.arange(late.size) * 5_000_000 + late
+    np.savez(f, start_ns=start, lateness_ns=late, sched_fifo=np.int64(50))
+    s = summarise(f)
+    assert s["wakeups"] == 6 and s["sched_fifo"] == 50
+    assert s["gaps"] == int((late >= GAP_S * 1e9).sum()) == 2
+    assert s["lateness_max_s"] == 0.04
+    assert s["lateness_p99_s"] == pytest.approx(np.percentile(late, 99) * 1e-9, rel=1e-12)
+    # each gap began at its deadline: start less lateness, from the first wake-up
+    assert s["gap_times_s"] == [round((start[i] - late[i] - start[0]) * 1e-9, 3) for i in (2, 4)]
+
+
+def test_bad_arguments_exit_2(capsys):
+    assert main([]) == 2
+    assert "usage" in capsys.readouterr().err
+
+
+@pytest.mark.live
+def test_the_probe_runs_until_sigterm_then_writes_its_file(tmp_path):
+    f = tmp_path / "probe.npz"
+    p = subprocess.Popen([sys.executable, "-I", "-m", "uvms.bench.latency_probe", str(f), "0.002"])
+    time.sleep(1.0)
+    assert not f.exists()  # nothing half-written while it runs
+    p.send_signal(signal.SIGTERM)
+    assert p.wait(timeout=10) == 0
+    z = np.load(f)
+    assert z["start_ns"].size >= 100  # 2 ms apart over most of a second
+    assert np.all(np.diff(z["start_ns"]) > 0)
+    assert int(z["sched_fifo"]) in (0, 50)
+    assert not (tmp_path / "probe.npz.part").exists()
