@@ -1,5 +1,6 @@
 """The machine probe beside `uvms bench --runtime`: its summary counts what its file holds,
-and the process records until SIGTERM and then writes its file whole."""
+the process records until SIGTERM and then writes its file whole; the sleep penalty
+reports what it measured, in both clocks."""
 
 from __future__ import annotations
 
@@ -46,3 +47,15 @@ def test_the_probe_runs_until_sigterm_then_writes_its_file(tmp_path):
     assert np.all(np.diff(z["start_ns"]) > 0)
     assert int(z["sched_fifo"]) in (0, 50)
     assert not (tmp_path / "probe.npz.part").exists()
+
+
+def test_the_sleep_penalty_reports_both_clocks_and_its_ratios():
+    from uvms.bench.sleep_penalty import measure
+
+    r = measure(sleep_s=0.001, n=20)
+    for k in ("hot", "slept", "hot_cpu", "slept_cpu"):
+        assert 0 < r[f"{k}_p50_s"] <= r[f"{k}_p99_s"], k
+    assert r["ratio_p50"] == r["slept_p50_s"] / r["hot_p50_s"]
+    assert r["ratio_p99"] == r["slept_p99_s"] / r["hot_p99_s"]
+    with pytest.raises(ValueError, match="sleep_penalty"):
+        measure(n=3)

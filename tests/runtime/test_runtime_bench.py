@@ -27,6 +27,7 @@ def test_one_case_reports_jitter_compute_overruns_and_what_the_os_granted(tmp_pa
     assert isinstance(c["plant_stalls"], int)
     table = format_runtime_table(r)
     assert "udp-7ms-idle" in table and "granted to the arm" in table and "the machine" in table
+    assert r["sleep_penalty"]["slept_p50_s"] > 0 and "after a 7 ms sleep" in table
 
 
 def test_a_bad_duration_exits_2(capsys):

@@ -16,7 +16,8 @@ average before each case, and the run directories stay under ``--runtime-dir`` f
 Beside each case runs :mod:`uvms.bench.latency_probe`, an unrelated process at a higher
 real-time priority than the nodes: its gaps (``machine``) are the machine's, not the nodes';
 and ``plant_stalls`` counts the plant's ticks 5 ms late or more (from its ``ticks.npz``), so
-the two can be set side by side.
+the two can be set side by side. Before the cases, :mod:`uvms.bench.sleep_penalty` times a
+workload that is not the project's after a sleep and back to back (``sleep_penalty``).
 """
 
 from __future__ import annotations
@@ -142,8 +143,11 @@ def run_runtime_bench(duration_s: float = 60.0, out_dir: str | os.PathLike[str] 
     fields for every case (e.g. ``{"cpus": {...}}``)."""
     base = Path(out_dir)
     base.mkdir(parents=True, exist_ok=True)
+    from uvms.bench.sleep_penalty import measure
+
     res: dict[str, Any] = {"cpus": os.cpu_count(), "duration_s": duration_s,
-                           "settings": settings or {}, "targets": TARGETS, "cases": []}  # fmt: skip
+                           "settings": settings or {}, "targets": TARGETS,
+                           "sleep_penalty": measure(), "cases": []}  # fmt: skip
     for transport, period_s, load in cases or CASES:
         name = f"{transport}-{period_s * 1e3:g}ms-{'load' if load else 'idle'}"
         t0 = time.monotonic()
@@ -190,6 +194,14 @@ def format_runtime_table(r: dict[str, Any]) -> str:
                 f"(probe, SCHED_FIFO {m['sched_fifo'] or 'refused'}): {m['gaps']} gaps >= 5 ms, "
                 f"max {m['lateness_max_s'] * 1e3:.1f} ms"
             )
+    sp = r.get("sleep_penalty")
+    if sp:
+        lines.append(
+            f"the machine after a {sp['sleep_s'] * 1e3:g} ms sleep (a workload not ours): "
+            f"p50 {_us(sp['slept_p50_s']).strip()} us against {_us(sp['hot_p50_s']).strip()} us "
+            f"back to back (x{sp['ratio_p50']:.2f}), CPU time "
+            f"{_us(sp['slept_cpu_p50_s']).strip()} against {_us(sp['hot_cpu_p50_s']).strip()} us"
+        )
     rt = next((c["arm"]["realtime"] for c in r["cases"] if c["arm"].get("realtime")), None)
     if rt is not None:
         lines.append(f"granted to the arm: {rt}")
