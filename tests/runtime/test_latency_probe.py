@@ -59,3 +59,36 @@ def test_the_sleep_penalty_reports_both_clocks_and_its_ratios():
     assert r["ratio_p99"] == r["slept_p99_s"] / r["hot_p99_s"]
     with pytest.raises(ValueError, match="sleep_penalty"):
         measure(n=3)
+
+
+def _file(path, start, late):
+    np.savez(path, start_ns=np.asarray(start, np.int64), lateness_ns=np.asarray(late, np.int64),
+             sched_fifo=np.int64(50))
+    return path
+
+
+def test_stalls_and_gaps_are_matched_by_overlap_in_time(tmp_path):
+    from uvms.bench.latency_probe import coincidences
+
+    ms = 1_000_000
+    # the node: 1 ms ticks from t = 0 to 200 ms; a stall of 30 ms from 50 ms (the ticks due
+    # over it start at 80 ms: one run of late ticks), and one of 8 ms from 150 ms
+    due = np.arange(200) * ms
+    start = due.copy()
+    start[50:80] = 80 * ms
+    start[150:158] = 158 * ms
+    ticks = _file(tmp_path / "t.npz", start, start - due)
+    # the probe, every 5 ms: a 20 ms gap inside the first stall, one at 120 ms (no stall),
+    # and one after the node's last tick
+    pdue = np.arange(0, 260, 5) * ms
+    pstart = pdue + 10_000
+    pstart[12] = 60 * ms + 20 * ms  # due at 60 ms, woke at 80 ms
+    pstart[24] = 120 * ms + 7 * ms
+    pstart[50] = 250 * ms + 9 * ms
+    probe = _file(tmp_path / "p.npz", pstart, pstart - pdue)
+    c = coincidences(probe, ticks)
+    assert c == {"stalls": 2, "stalls_in_a_gap": 1, "gaps_in_run": 2, "gaps_in_a_stall": 1}
+    # no stall at all (the UDP cases, mostly): nothing matched, the gaps still counted
+    calm = _file(tmp_path / "calm.npz", due, np.zeros(due.size))
+    assert coincidences(probe, calm) == {"stalls": 0, "stalls_in_a_gap": 0, "gaps_in_run": 2,
+                                         "gaps_in_a_stall": 0}

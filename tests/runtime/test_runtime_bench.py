@@ -24,9 +24,10 @@ def test_one_case_reports_jitter_compute_overruns_and_what_the_os_granted(tmp_pa
     assert (rt["sched_fifo"] == 10) or "sched_fifo" in rt["why_not"]  # granted, or why not
     m = c["machine"]  # the probe beside the case: it ran the whole case, 5 ms apart
     assert m is not None and m["wakeups"] * 0.005 >= 1.0 and m["sched_fifo"] in (0, 50)
-    assert isinstance(c["plant_stalls"], int)
+    st = c["plant_stalls"]
+    assert 0 <= st["stalls_in_a_gap"] <= st["stalls"] and 0 <= st["gaps_in_a_stall"] <= m["gaps"]
     table = format_runtime_table(r)
-    assert "udp-7ms-idle" in table and "granted to the arm" in table and "the machine" in table
+    assert "udp-7ms-idle" in table and "granted to the arm" in table and "machine probe" in table
     assert r["sleep_penalty"]["slept_p50_s"] > 0 and "after a 7 ms sleep" in table
 
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from uvms.atomic import atomic_path
 
-__all__ = ["PRIORITY", "summarise", "main"]
+__all__ = ["PRIORITY", "summarise", "coincidences", "main"]
 
 PRIORITY = 50
 GAP_S = 0.005  # a wake-up this late counts as a gap
@@ -57,6 +57,44 @@ def summarise(path: str | os.PathLike[str]) -> dict:
         "gaps": int(gap.sum()),
         "gap_times_s": [round(float(t), 3) for t in began[:20]],
     }
+
+
+def _windows(start: np.ndarray, late: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """[deadline, start] (ns) of each wake-up at least :data:`GAP_S` late, overlapping ones
+    merged (a stall makes several ticks late in a row), in time order."""
+    m = late >= GAP_S * 1e9
+    a, b = start[m] - late[m], start[m]
+    if a.size == 0:
+        return a, b
+    o = np.argsort(a, kind="stable")
+    a, b = a[o], b[o]
+    reach = np.maximum.accumulate(b)
+    new = np.r_[True, a[1:] > reach[:-1]]
+    first = np.flatnonzero(new)
+    return a[first], np.maximum.reduceat(b, first)
+
+
+def coincidences(probe: str | os.PathLike[str], ticks: str | os.PathLike[str]) -> dict:
+    """How a node's stalls (its ``ticks.npz``) and the probe's gaps fall together:
+    ``stalls`` (runs of ticks at least :data:`GAP_S` late), ``stalls_in_a_gap`` (those that
+    overlap a probe gap), ``gaps_in_run`` (probe gaps between the node's first and last
+    tick) and ``gaps_in_a_stall``. Stalls that come with the probe's gaps come from the
+    machine: the probe shares nothing with the node but the machine."""
+    p, t = np.load(probe), np.load(ticks)
+    ga, gb = _windows(p["start_ns"], p["lateness_ns"])
+    sa, sb = _windows(t["start_ns"], t["lateness_ns"])
+
+    def overlapping(a, b, ca, cb) -> int:  # intervals [a, b] meeting any of [ca, cb] (sorted)
+        if ca.size == 0:
+            return 0
+        i = np.searchsorted(ca, b, side="left")
+        return int(np.sum((i > 0) & (cb[np.maximum(i - 1, 0)] > a)))
+
+    run = t["start_ns"]
+    inside = (gb >= run[0]) & (ga <= run[-1]) if run.size else np.zeros(ga.size, bool)
+    return {"stalls": int(sa.size), "stalls_in_a_gap": overlapping(sa, sb, ga, gb),
+            "gaps_in_run": int(inside.sum()),
+            "gaps_in_a_stall": overlapping(ga[inside], gb[inside], sa, sb)}  # fmt: skip
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -15,9 +15,10 @@ The machine and its load decide these figures: the result records the CPU count 
 average before each case, and the run directories stay under ``--runtime-dir`` for a look.
 Beside each case runs :mod:`uvms.bench.latency_probe`, an unrelated process at a higher
 real-time priority than the nodes: its gaps (``machine``) are the machine's, not the nodes';
-and ``plant_stalls`` counts the plant's ticks 5 ms late or more (from its ``ticks.npz``), so
-the two can be set side by side. Before the cases, :mod:`uvms.bench.sleep_penalty` times a
-workload that is not the project's after a sleep and back to back (``sleep_penalty``).
+and ``plant_stalls`` counts the plant's stalls (runs of ticks 5 ms late or more, from its
+``ticks.npz``) and how many of them fall in one of the probe's gaps. Before the cases,
+:mod:`uvms.bench.sleep_penalty` times a workload that is not the project's after a sleep
+and back to back (``sleep_penalty``).
 """
 
 from __future__ import annotations
@@ -65,16 +66,13 @@ def _machine(probe: subprocess.Popen, path: Path) -> dict | None:
     return summarise(path) if probe.returncode == 0 and path.exists() else None
 
 
-def _plant_stalls(run_dir: Path) -> int | None:
-    """The plant's ticks that started 5 ms or more late (its ticks.npz), or None."""
-    import numpy as np
-
-    from uvms.bench.latency_probe import GAP_S
+def _plant_stalls(run_dir: Path, probe_file: Path) -> dict | None:
+    """The plant's stalls and the probe's gaps side by side
+    (:func:`uvms.bench.latency_probe.coincidences`), or None without both files."""
+    from uvms.bench.latency_probe import coincidences
 
     f = run_dir / "nodes" / "plant" / "ticks.npz"
-    if not f.exists():
-        return None
-    return int((np.load(f)["lateness_ns"] >= GAP_S * 1e9).sum())
+    return coincidences(probe_file, f) if f.exists() and probe_file.exists() else None
 
 
 def _case(out: Path, transport: str, period_s: float, load: bool, duration_s: float,
@@ -106,7 +104,7 @@ def _case(out: Path, transport: str, period_s: float, load: bool, duration_s: fl
         "plant": {k: plant.get(k) for k in ("jitter_p99_s", "jitter_max_s", "overruns", "ticks",
                                             "rephases", "compute_p99_s")},
         "plant_overrun_fraction": frac,
-        "plant_stalls": _plant_stalls(out),
+        "plant_stalls": _plant_stalls(out, probe_file),
         "machine": machine,
         "force_settled_n": _settled(up.result),
     }  # fmt: skip
@@ -187,12 +185,12 @@ def format_runtime_table(r: dict[str, Any]) -> str:
         )
         if not c["complete"]:
             lines.append(f"{'':20s} not complete: {c['reason']}")
-        m = c.get("machine")
-        if m and m["wakeups"]:
+        m, st = c.get("machine"), c.get("plant_stalls")
+        if m and m["wakeups"] and st:
             lines.append(
-                f"{'':20s} plant ticks >= 5 ms late: {c.get('plant_stalls')}; the machine "
-                f"(probe, SCHED_FIFO {m['sched_fifo'] or 'refused'}): {m['gaps']} gaps >= 5 ms, "
-                f"max {m['lateness_max_s'] * 1e3:.1f} ms"
+                f"{'':20s} plant stalls >= 5 ms: {st['stalls']}, {st['stalls_in_a_gap']} of them "
+                f"in a gap of the machine probe (SCHED_FIFO {m['sched_fifo'] or 'refused'}: "
+                f"{m['gaps']} gaps >= 5 ms, max {m['lateness_max_s'] * 1e3:.1f} ms)"
             )
     sp = r.get("sleep_penalty")
     if sp:
