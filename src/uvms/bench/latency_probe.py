@@ -23,19 +23,12 @@ from array import array
 import numpy as np
 
 from uvms.atomic import atomic_path
+from uvms.runtime.realtime import set_fifo
 
 __all__ = ["PRIORITY", "summarise", "coincidences", "main"]
 
 PRIORITY = 50
 GAP_S = 0.005  # a wake-up this late counts as a gap
-
-
-def _fifo() -> int:
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(PRIORITY))
-        return PRIORITY
-    except (OSError, AttributeError):  # not permitted, or not offered by this system
-        return 0
 
 
 def summarise(path: str | os.PathLike[str]) -> dict:
@@ -106,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for s in (signal.SIGTERM, signal.SIGINT):
         signal.signal(s, lambda *_: stop.append(1))
-    prio = _fifo()
+    prio = set_fifo(PRIORITY)[0] or 0  # where refused, it measures at its inherited priority
     starts, lateness = array("q"), array("q")
     deadline = time.monotonic_ns()
     while not stop:

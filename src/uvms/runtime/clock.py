@@ -77,8 +77,8 @@ class LoopStats:
     def summary(self) -> dict[str, float | int | None]:
         """period_mean_s, jitter_p50_s, jitter_p99_s, jitter_max_s (of |lateness|; None
         without samples, period_mean_s None under two), iterations, overruns, rephases."""
-        s = np.frombuffer(self.starts, dtype=np.int64)
-        lat = np.abs(np.frombuffer(self.lateness, dtype=np.int64)) * 1e-9
+        a = self.arrays()
+        s, lat = a["start_ns"], np.abs(a["lateness_ns"]) * 1e-9
         n = s.size
         return {
             "period_s": self.period_s,

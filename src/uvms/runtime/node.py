@@ -92,19 +92,21 @@ class Node:
 
     def send(self, msg, tick: int | None = None) -> None:
         tick = self.tick if tick is None else tick
-        topic = _TOPIC[msg.TYPE]
         now = self.clock.now_ns()
-        self.tr.send(topic, self.enc.encode(msg, tick, now))
-        for p in _REACHES[topic]:
-            self.reached_ns[p] = now
+        self._put(_TOPIC[msg.TYPE], self.enc.encode(msg, tick, now), now)
 
     def send_state(self, msgs, tick: int | None = None) -> None:
         """Send ``msgs`` (a tick's wrench, odometry and joint state) as one datagram on the
         ``state`` topic: one message per subscriber, not one per message."""
         tick = self.tick if tick is None else tick
         now = self.clock.now_ns()
-        self.tr.send("state", b"".join(self.enc.encode(m, tick, now) for m in msgs))
-        for p in _REACHES["state"]:
+        self._put("state", b"".join(self.enc.encode(m, tick, now) for m in msgs), now)
+
+    def _put(self, topic: str, data: bytes, now: int) -> None:
+        """Send ``data`` on ``topic`` and note that its subscribers were reached at ``now``
+        (the heartbeat skips a peer reached within the period)."""
+        self.tr.send(topic, data)
+        for p in _REACHES[topic]:
             self.reached_ns[p] = now
 
     def _send_fault(self, code: str, active: bool, text: str) -> None:

@@ -22,7 +22,7 @@ import time
 
 from uvms.runtime.clock import MonotonicClock
 
-__all__ = ["apply_realtime", "SpinClock", "thread_ids"]
+__all__ = ["apply_realtime", "set_fifo", "SpinClock", "thread_ids"]
 
 _MCL_CURRENT, _MCL_FUTURE = 1, 2
 
@@ -35,7 +35,9 @@ def thread_ids() -> list[int]:
         return [0]
 
 
-def _fifo(prio: int) -> tuple[int | None, str]:
+def set_fifo(prio: int) -> tuple[int | None, str]:
+    """SCHED_FIFO ``prio`` (1..99; <= 0: not asked) for every thread of this process; returns
+    the priority obtained (None: none) and why not, "" when every thread got it."""
     if prio <= 0:
         return None, "not asked for"
     if not hasattr(os, "sched_setscheduler"):
@@ -83,7 +85,7 @@ def apply_realtime(cfg, node: str, lock: bool = True) -> dict:
     ``busy_wait_s``, and ``why_not``: for each one asked for and not obtained, the reason.
     lock False: the threads' scheduling only (``mlockall`` once is enough, and it takes tens
     of milliseconds over a process this size: never in the loop)."""
-    fifo, why_fifo = _fifo(cfg.sched_fifo)
+    fifo, why_fifo = set_fifo(cfg.sched_fifo)
     cpus, why_cpus = _affinity(cfg.cpu_set(node))
     locked, why_lock = _mlock(cfg.mlock) if lock else (False, "not asked for")
     why = {k: v for k, v in (("sched_fifo", why_fifo), ("cpus", why_cpus), ("mlock", why_lock))

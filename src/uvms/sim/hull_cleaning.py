@@ -40,6 +40,7 @@ from uvms.kernels.linalg import add, mm, mv
 from uvms.kernels.reaction import tau_e
 from uvms.scenarios.schema import (
     MAX_FAULTS,
+    N_THRUSTERS,
     ArmSpec,
     FaultSpec,
     Gains,
@@ -147,11 +148,9 @@ def _check_faults(faults: object) -> None:
             raise ValueError(
                 f"faults.{i}.kind: the BlueROV2 cases take only 'thruster_fail', got {f.kind!r}"
             )
-    thr = None
+    thr = bluerov2_heavy_thrusters() if faults else None
     for f in faults:  # the set failed together is largest at some fault's start
         alive = thrusters_alive(faults, f.start_s)
-        if thr is None:
-            thr = bluerov2_heavy_thrusters()
         try:
             allocation_pinv(thr, alive)
         except ValueError:
@@ -163,9 +162,9 @@ def _check_faults(faults: object) -> None:
 
 
 def thrusters_alive(faults: tuple[FaultSpec, ...], t: float) -> np.ndarray:
-    """(8,) 1/0 per thruster at time t (s): 0 for a thruster of a ``thruster_fail`` fault
-    active at t (``start_s <= t < start_s + duration_s``, as :mod:`uvms.kernels.inject`)."""
-    alive = np.ones(8)
+    """(N_THRUSTERS,) 1/0 per thruster at time t (s): 0 for a thruster of a ``thruster_fail``
+    fault active at t (``start_s <= t < start_s + duration_s``, as :mod:`uvms.kernels.inject`)."""
+    alive = np.ones(N_THRUSTERS)
     for f in faults:
         if f.kind == "thruster_fail" and f.start_s <= t < f.start_s + f.duration_s:
             alive[f.thruster - 1] = 0.0

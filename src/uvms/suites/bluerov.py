@@ -213,7 +213,7 @@ def case_specs(
     or None; thruster_fail_at: s (default 15): one more FaultSpec of kind thruster_fail, until
     the end. Bad input raises :class:`UsageError` naming the option."""
     from uvms.scenarios.load import _build
-    from uvms.scenarios.schema import FaultSpec
+    from uvms.scenarios.schema import N_THRUSTERS, FaultSpec
     from uvms.sim.hull_cleaning import HullCleaning
 
     names = list(dict.fromkeys(names)) if names else list(CASES)
@@ -224,8 +224,8 @@ def case_specs(
     over = _assignments(assignments)
     extra: tuple = ()
     if thruster_fail is not None:
-        if thruster_fail not in range(1, 9):
-            raise UsageError(f"--thruster-fail: expected 1..8, got {thruster_fail}")
+        if thruster_fail not in range(1, N_THRUSTERS + 1):
+            raise UsageError(f"--thruster-fail: expected 1..{N_THRUSTERS}, got {thruster_fail}")
         at = 15.0 if thruster_fail_at is None else thruster_fail_at
         if not math.isfinite(at) or at < 0.0:
             raise UsageError(f"--thruster-fail-at: expected a time >= 0 s, got {at}")
