@@ -47,10 +47,10 @@ class Fault(IntEnum):
 CHECKED: tuple[tuple[str, str, str | float], ...] = (
     ("joint angles q", "rad", 1e6),
     ("joint rates q_dot", "rad/s", "max_speed"),
-    ("vehicle position (eta x, y)", "m", "max_distance_m"),
+    ("vehicle position x_w", "m", "max_distance_m"),
     ("vehicle heading (eta yaw)", "rad", 1e6),
     ("vehicle velocity eta_dot", "m/s, rad/s", "max_speed"),
-    ("emulated ROV velocity nu", "m/s, rad/s", "max_speed"),
+    ("vehicle body velocity nu", "m/s, rad/s", "max_speed"),
     ("tool position", "m", "max_distance_m"),
     ("measured wrench", "N, N m", "max_force_n"),
     ("contact wrench on the vehicle tau_E", "N, N m", "max_force_n"),

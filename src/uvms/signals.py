@@ -5,6 +5,10 @@ indices from these names (:mod:`uvms.kernels.loop`) and :mod:`uvms.sim.result` c
 re-export them. The first columns are the contract of design.md (``signals.csv``), in this
 order; the rest are diagnostics. Units are SI and radians; forces use the thesis's sign
 (compression negative).
+
+One column set for every platform: a planar vehicle logs its height, roll, pitch and their
+velocities and controls as 0, a vehicle without thrusters its thruster columns as 0, and an
+arm of fewer than six joints its missing joints' ``q`` and ``u`` as 0.
 """
 
 from __future__ import annotations
@@ -88,6 +92,24 @@ SIGNALS: dict[str, tuple[str, str]] = {
     "nav_invalid": ("1", "1 when navigation was not finite or stale and the vehicle held"),
     "tau_limited": ("1", "1 when vehicle.tau_max cut the vehicle command"),
     "qdd_limited": ("1", "1 when arm.qdd_max_deg_s2 cut the joint command"),
+    # a 6-DOF vehicle (rov.model = "bluerov2_heavy"); 0 for the planar thesis
+    "veh_z": ("m", "vehicle height z of x_w (z up: negative under the surface)"),
+    "veh_roll": ("rad", "vehicle roll, about its front axis y_v"),
+    "veh_pitch": ("rad", "vehicle pitch, about its starboard axis x_v"),
+    "veh_ref_z": ("m", "vehicle height reference (4.48)"),
+    "veh_w": ("m/s", "vehicle body velocity along z_v (up)"),
+    "veh_p": ("rad/s", "vehicle body angular velocity about x_v"),
+    "veh_q": ("rad/s", "vehicle body angular velocity about y_v"),
+    "veh_tau_z": ("N", "vehicle control tau along z_v, about x_v, about y_v"),
+    "veh_tau_roll": ("N m", ""),
+    "veh_tau_pitch": ("N m", ""),
+    # thrusters (rov.actuation = "thrusters"); 0 otherwise
+    **{
+        f"thr_{i}": ("1", "normalised thruster command in [-1, 1]" if i == 1 else "")
+        for i in range(1, 9)
+    },
+    "thr_saturated": ("1", "1 when the allocation scaled the wrench down to keep |thr| <= 1"),
+    "thr_alive": ("1", "number of thrusters the allocation uses (8; 7 after a thruster_fail)"),
 }
 
 CONTRACT_COLUMNS: tuple[str, ...] = tuple(SIGNALS)[: list(SIGNALS).index("veh_force_y") + 1]

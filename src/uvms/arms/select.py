@@ -97,7 +97,7 @@ def _check_fits(spec: object, arm_spec: object, params: ChainParams, path: Path)
                 f"{name}: expected {n} values, one per joint of the chain in {path}, "
                 f"got {len(value)}"
             )
-    if params.spherical_wrist:
+    if params.spherical_wrist or n < 6:  # fewer than six: the tool point's law, no wrist
         return
     why = (
         "no arm.wrist_link was given"

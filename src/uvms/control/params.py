@@ -33,9 +33,17 @@ from uvms.scenarios.schema import (
     SurfaceSpec,
     TaskSpec,
     ToolSpec,
+    ThrusterSpec,
     VehicleSpec,
 )
-from uvms.sim.params import LOOP_JOINTS, Derived, arm_part, posture_numbers, qdd_max_of
+from uvms.sim.params import (
+    LOOP_JOINTS,
+    Derived,
+    arm_part,
+    platform_records,
+    posture_numbers,
+    qdd_max_of,
+)
 
 __all__ = ["controller_params", "LOOP_JOINTS"]
 
@@ -94,5 +102,6 @@ def controller_params(
             "sensor": SensorSpec(), "task": TaskSpec(), "surface": SurfaceSpec(),
             "stability": StabilitySpec(), "geom": geom, "mount": mounting, "d": derived,
             "chain": chain, "inject": FaultTable(), "tool": ToolSpec() if tool is None else tool,
+            **platform_records(RovSpec(), ThrusterSpec(), v),
         }
     )  # fmt: skip

@@ -53,10 +53,12 @@ tick's :class:`uvms.kernels.kinematics.Kinematics`):
   angular velocity wanted (w) and whether the RPY map was singular.
 - ``closed_loop_solve(st, p, kin, v_e_b, R_wb, R_we, ref_R, ref_omega, omega_v)``: (4.23) or
   (4.32)+(4.43) with the closed-loop orientation: (u, dls, cond).
-- ``arm_step_full(st, p, kin, q, eta_dot, w, ref_x, ref_xd, ref_R, ref_omega, f_d, f_d_dot,
-  normal_w, has_normal)``: one tick; writes st.u and the fault; returns (e_x_r, e_f_z,
-  ori_err, dls, limited, cond, scale, R_wr).
-- ``arm_step(st, p, kin, q, eta_dot, w, ref_x, ref_xd, ref_R, f_d, f_d_dot)``: the same with
+- ``position_solve(kin, v_e_b, n, s_min, l_max)``: an arm of n < 6 joints (the Reach
+  Alpha 5) solves the tool point only, on its first three joints (the others held).
+- ``arm_step_full(st, p, kin, q, v_w, omega_w, w, ref_x, ref_xd, ref_R, ref_omega, f_d,
+  f_d_dot, normal_w, has_normal)``: one tick; writes st.u and the fault; returns (e_x_r,
+  e_f_z, ori_err, dls, limited, cond, scale, R_wr).
+- ``arm_step(st, p, kin, q, v_w, omega_w, w, ref_x, ref_xd, ref_R, f_d, f_d_dot)``: the same with
   ref_omega = 0 and no surface normal (the first seven outputs).
 """
 
@@ -111,6 +113,7 @@ __all__ = [
     "COORD_CONTACT",
     "coordination_frame",
     "approach_velocity",
+    "position_solve",
 ]
 
 MIN_SCALE = 0.1  # the speed factor at cond_stop
@@ -127,6 +130,7 @@ _JOINT = int(Fault.JOINT_READ)
 _INF3 = (math.inf, math.inf, math.inf)
 _NAN3 = (math.nan, math.nan, math.nan)
 _I9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+_Z3 = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -385,6 +389,28 @@ def closed_loop_solve(st, p, kin, v_e_b, R_wb, R_we, ref_R, ref_omega, omega_v):
 
 
 @kernel
+def _finite3(a):
+    return math.isfinite(a[0]) and math.isfinite(a[1]) and math.isfinite(a[2])
+
+
+@kernel
+def _pad6(a):
+    """The first six entries of the array a as a 6-tuple, 0 past its end."""
+    n = a.shape[0]
+    return (a[0] if n > 0 else 0.0, a[1] if n > 1 else 0.0, a[2] if n > 2 else 0.0,
+            a[3] if n > 3 else 0.0, a[4] if n > 4 else 0.0, a[5] if n > 5 else 0.0)  # fmt: skip
+
+
+@kernel
+def position_solve(kin, v_e_b, n, s_min, l_max):
+    """The tool point's velocity v_e_b (b, m/s) by the first three joints of an arm of n < 6
+    joints, the others held: ``u = Je_b^+ v_e_b`` (Je_b = J11 - S(r) J21, 2.18), damped least
+    squares below s_min (:func:`uvms.kernels.linalg.dls3_s`). (u 6-tuple, dls, cond of Je_b)."""
+    u3, d = dls3_s(mat9(kin.Je_b), v_e_b, kin.sigma_min, s_min, l_max)
+    return (u3[0], u3[1], u3[2], 0.0, 0.0, 0.0), d, kin.cond
+
+
+@kernel
 def coordination_frame(arm, has_normal):
     """The control frame's code: the surface frame on the estimated normal under the contact
     coordination (docs/contact.md) when one is given, else ``arm.frame``."""
@@ -406,13 +432,13 @@ def approach_velocity(st, v_r):
 
 @kernel
 def arm_step_full(
-    st, p, kin, q, eta_dot, w, ref_x, ref_xd, ref_R, ref_omega, f_d, f_d_dot, normal_w,
+    st, p, kin, q, v_w, omega_w, w, ref_x, ref_xd, ref_R, ref_omega, f_d, f_d_dot, normal_w,
     has_normal,
 ):  # fmt: skip
     """One arm tick: (e_x_r, e_f_z, ori_err, dls, limited, cond, speed_scale, R_wr).
 
-    q (n,) rad, eta_dot (3,) the vehicle's world velocity, w the sensor reading (6-tuple,
-    frame p), the task reference (ref_x w m, ref_xd w m/s, ref_R 9-tuple R_we^d, ref_omega w
+    q (n,) rad, v_w, omega_w (3,) the vehicle's measured velocity in w (of its origin, m/s;
+    angular, rad/s), w the sensor reading (6-tuple, frame p), the task reference (ref_x w m, ref_xd w m/s, ref_R 9-tuple R_we^d, ref_omega w
     rad/s) and the force reference (f_d N, f_d_dot N/s); normal_w the surface's outward normal
     near the tool (w) when has_normal (for ``arm.frame = "surface"``). R_wr: the control
     frame used (9-tuple). Faults (latched, u = 0): the sensor gate, a force above
@@ -440,12 +466,12 @@ def arm_step_full(
     R_we = mat9(kin.R_we)  # the Zebra-Zero's tool axes are the wrist's; a chain's need not be
     x_e_w = vec3(kin.x_e_w)
     x_v_w = vec3(kin.x_v_w)
-    ed0, ed1, ed2 = eta_dot[0], eta_dot[1], eta_dot[2]
-    if not (math.isfinite(ed0) and math.isfinite(ed1) and math.isfinite(ed2)):
-        ed0, ed1, ed2 = 0.0, 0.0, 0.0  # invalid navigation: no feed-forward, the force axes
+    v_v = (v_w[0], v_w[1], v_w[2])
+    omega_v = (omega_w[0], omega_w[1], omega_w[2])
+    if not (_finite3(v_v) and _finite3(omega_v)):
+        v_v, omega_v = _Z3, _Z3  # invalid navigation: no feed-forward, the force axes
         st.hold = 1.0  # hold (docs/safety.md)
-    omega_v = (0.0, 0.0, ed2)
-    x_dot_ffv = add((ed0, ed1, 0.0), cross(omega_v, sub(x_e_w, x_v_w)))  # (4.31)
+    x_dot_ffv = add(v_v, cross(omega_v, sub(x_e_w, x_v_w)))  # (4.31)
     R_wr, R_last, has_last = control_frame(
         coordination_frame(arm, has_normal), R_wp, normal_w, has_normal, mat9(st.R_wr_last),
         st.has_last != 0.0,
@@ -464,7 +490,10 @@ def arm_step_full(
         latch(st, _TASK_VEL, 0.0)  # a diverging loop (or state)
         return e_x_r, e_f_r[2], math.nan, False, False, math.nan, 0.0, R_wr
     wrist_limited = False
-    if arm.law == LAW_DECOUPLED and arm.orientation == ORIENTATION_OPEN_LOOP:
+    n = q.shape[0]
+    if n < 6:  # the tool point only: the vehicle's attitude points the tool
+        u, dls, cond = position_solve(kin, v_e_b, n, arm.dls_sigma_min, arm.dls_lambda_max)
+    elif arm.law == LAW_DECOUPLED and arm.orientation == ORIENTATION_OPEN_LOOP:
         R_bp = mat9(kin.R_bp)
         R_be = mat9(kin.R_be)
         R_bp_d = mm(mtm(R_wb, ref_R), mtm(R_be, R_bp))  # R_bp^d = R_wb^T R_we^d R_be^T R_bp
@@ -487,10 +516,10 @@ def arm_step_full(
     if scale == 0.0:
         latch(st, _COND, cond)
     if st.fault != 0:
-        for j in range(6):
+        for j in range(n):
             st.u[j] = 0.0
         return e_x_r, e_f_r[2], ori, dls, True, cond, scale, R_wr
-    u_prev = (st.u[0], st.u[1], st.u[2], st.u[3], st.u[4], st.u[5])
+    u_prev = _pad6(st.u)
     limited = limit_rates(st.u, q, u, scale, p.d.qd_max, p.geom.q_min, p.geom.q_max, T)
     st.qdd_limited = 1.0 if limit_accel(
         st.u, u_prev, q, p.d.qdd_max, p.geom.q_min, p.geom.q_max, T
@@ -500,11 +529,11 @@ def arm_step_full(
 
 
 @kernel
-def arm_step(st, p, kin, q, eta_dot, w, ref_x, ref_xd, ref_R, f_d, f_d_dot):
+def arm_step(st, p, kin, q, v_w, omega_w, w, ref_x, ref_xd, ref_R, f_d, f_d_dot):
     """:func:`arm_step_full` without the reference's angular velocity (zero) and without a
     surface normal: (e_x_r, e_f_z, ori_err, dls, limited, cond, speed_scale)."""
     z = (0.0, 0.0, 0.0)
     e_x_r, e_f_z, ori, dls, lim, cond, scale, _ = arm_step_full(
-        st, p, kin, q, eta_dot, w, ref_x, ref_xd, ref_R, z, f_d, f_d_dot, z, False
+        st, p, kin, q, v_w, omega_w, w, ref_x, ref_xd, ref_R, z, f_d, f_d_dot, z, False
     )
     return e_x_r, e_f_z, ori, dls, lim, cond, scale

@@ -7,7 +7,9 @@ node when it publishes (every arm period, :func:`uvms.sim.plant.plant_measuremen
 apply it the same way, at the same instants. It first copies the clean measurements into the
 plant state's ``*_meas`` fields (``w_meas`` (6,) the reading [f; m] in p, ``sat_meas`` (6,) its
 flags, ``count_meas`` the sample counter, ``t_sample_meas`` its timestamp (s), ``q_meas`` (n,)
-joints (rad), ``eta_meas``, ``eta_dot_meas`` (3,) navigation, ``nav_t`` its timestamp (s)), then
+joints (rad), the navigation ``x_w_meas`` (3,) m, ``R_wv_meas`` (9,) row-major, ``v_w_meas``,
+``omega_w_meas`` (3,) m/s, rad/s (the vehicle's pose and velocity in w), ``nav_t`` its
+timestamp (s)), then
 lets each fault active at t (``start_s <= t < start_s + duration_s``) change them:
 
 - sensor_freeze: the reading and its flags keep their last value; counter, timestamp go on;
@@ -19,14 +21,17 @@ lets each fault active at t (``start_s <= t < start_s + duration_s``) change the
 - nav_freeze: pose, velocity and timestamp keep their last value;
 - joint_read_nan: joint ``joint`` (1-based) reads NaN.
 
-(``thruster_fail`` is the plant's own fault, not a measurement's: a scenario refuses it at
-load, and the BlueROV2 cases' loop applies it, :mod:`uvms.sim.hull_cleaning`.)
+``thruster_fail`` is the plant's own fault, not a measurement's: thruster ``thruster``
+gives no thrust while it is active (:func:`thrusters_alive`, called by the plant's step and
+by the vehicle controller, which re-allocates over the others); a scenario without thrusters
+refuses it at load.
 
 Without faults the ``*_meas`` fields are the clean values bit for bit.
 
 The table: :class:`FaultTable` (record ``p.inject``), built by :func:`fault_table` from the
 scenario's FaultSpecs: ``n`` faults; per fault (MAX_FAULTS,) ``kind`` (the index in
-FAULT_KINDS), ``start_s``, ``end_s``, ``level_n``, ``rate_hz``, ``joint`` (0-based).
+FAULT_KINDS), ``start_s``, ``end_s``, ``level_n``, ``rate_hz``, ``joint`` (0-based), ``thruster``
+(0-based).
 """
 
 from __future__ import annotations
@@ -39,7 +44,7 @@ from uvms.kernels.records import codes
 from uvms.kernels.sensor import sample_index
 from uvms.scenarios.schema import FAULT_KINDS, MAX_FAULTS, FaultSpec
 
-__all__ = ["FaultTable", "fault_table", "measure_faults"]
+__all__ = ["FaultTable", "fault_table", "measure_faults", "thrusters_alive"]
 
 (SENSOR_FREEZE, SENSOR_NAN, SENSOR_SATURATE, SENSOR_SLOW, NAV_NAN, NAV_FREEZE,
  JOINT_READ_NAN, THRUSTER_FAIL) = codes(FaultSpec, "kind", *FAULT_KINDS)  # fmt: skip
@@ -58,6 +63,7 @@ class FaultTable:
     level_n: tuple[float, ...] = _ZF
     rate_hz: tuple[float, ...] = _ZF
     joint: tuple[float, ...] = _ZF
+    thruster: tuple[float, ...] = _ZF
 
 
 def fault_table(specs: tuple[FaultSpec, ...]) -> FaultTable:
@@ -77,6 +83,7 @@ def fault_table(specs: tuple[FaultSpec, ...]) -> FaultTable:
         level_n=col(f.level_n or 0.0 for f in specs),
         rate_hz=col(f.rate_hz or 0.0 for f in specs),
         joint=col((f.joint or 1) - 1 for f in specs),
+        thruster=col((f.thruster or 1) - 1 for f in specs),
     )
 
 
@@ -129,13 +136,19 @@ def measure_faults(ps, tab, t):
     # navigation
     if not nav_freeze:
         for j in range(3):
-            ps.eta_meas[j] = ps.eta[j]
-            ps.eta_dot_meas[j] = ps.eta_dot[j]
+            ps.x_w_meas[j] = ps.x_w[j]
+            ps.v_w_meas[j] = ps.v_w[j]
+            ps.omega_w_meas[j] = ps.omega_w[j]
+        for j in range(9):
+            ps.R_wv_meas[j] = ps.R_wv[j]
         ps.nav_t = t
     if nav_nan:
         for j in range(3):
-            ps.eta_meas[j] = math.nan
-            ps.eta_dot_meas[j] = math.nan
+            ps.x_w_meas[j] = math.nan
+            ps.v_w_meas[j] = math.nan
+            ps.omega_w_meas[j] = math.nan
+        for j in range(9):
+            ps.R_wv_meas[j] = math.nan
     # joints
     for j in range(ps.q.shape[0]):
         ps.q_meas[j] = ps.q[j]
@@ -144,3 +157,20 @@ def measure_faults(ps, tab, t):
             jj = int(tab.joint[i])
             if jj < ps.q_meas.shape[0]:
                 ps.q_meas[jj] = math.nan
+
+
+@kernel
+def thrusters_alive(tab, t, alive):
+    """alive (n,) 1/0 per thruster at time t (s): 0 for the thruster of a ``thruster_fail``
+    fault active at t (``start_s <= t < end_s``). In place; True when an entry changed."""
+    changed = False
+    for k in range(alive.shape[0]):
+        a = 1.0
+        for i in range(tab.n):
+            if (int(tab.kind[i]) == THRUSTER_FAIL and int(tab.thruster[i]) == k
+                    and tab.start_s[i] <= t < tab.end_s[i]):  # fmt: skip
+                a = 0.0
+        if alive[k] != a:
+            alive[k] = a
+            changed = True
+    return changed

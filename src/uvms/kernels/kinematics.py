@@ -10,17 +10,19 @@ fixed tool frame e on the last link): :func:`arm_pose` and :func:`arm_jacobians`
 :class:`Kinematics` declares the record (:func:`init_kinematics`); every rotation a row-major
 (9,) array, every point (3,) in m:
 
-- pose (``arm_pose``, every plant step): ``R_wv`` (D.1) and the vehicle origin ``x_v_w``;
+- pose (``arm_pose``, every plant step): ``R_wv`` (D.1 for a planar vehicle) and the
+  vehicle origin ``x_v_w``;
   ``R_bp``, ``x_bp``, ``R_be``, ``x_be`` (in b); ``R_vp``, ``x_p_v`` (in v); ``R_wb``,
   ``x_b_w``, ``R_wp``, ``R_we``, ``x_p_w``, ``x_e_w`` (in w, the rigid tool point, shared by
-  the plant, the arm controller and the log); ``sin_phi``, ``cos_phi`` of the heading.
+  the plant, the arm controller and the log).
 - Jacobians (``arm_jacobians``, once per controller tick, at the same q): all in b, of the
   decoupled structure of a spherical wrist (4.29)-(4.31): ``Jp_b`` (J11, wrist-centre velocity
   from the arm joints q1..q3), ``Jo_b`` (J21, angular velocity from q1..q3), ``Jw_b`` (J22,
   angular velocity from the wrist joints q4..q6), ``Je_b`` (= J11 - S(r) J21, tool-point
   velocity from q1..q3, r = x_be - x_bp), ``SJw_b`` (= S(r) J22); the singular values
   ``sigma_min``, ``sigma_max`` of Je_b, ``cond`` = max(cond(Je_b), cond(Jw_b)) (inf when
-  singular) and ``w`` = |det Jp_b| (6.3, m^3). A chain also fills ``J_p``, ``J_e`` (6, 6):
+  singular; an arm of fewer than six joints, which controls the tool point only: cond(Je_b))
+  and ``w`` = |det Jp_b| (6.3, m^3). A chain also fills ``J_p``, ``J_e`` (6, 6):
   the full geometric Jacobians of p and e in b, rows [linear; angular] (Eq. 2.15, 2.16).
 
 Helpers ``vec3``, ``mat9``, ``mat33``, ``put3``, ``put9`` move tuples in and out of arrays.
@@ -68,8 +70,6 @@ class Kinematics:
 
     R_wv: tuple[float, ...] = _Z9
     x_v_w: tuple[float, float, float] = _Z3
-    sin_phi: float = 0.0
-    cos_phi: float = 1.0
     R_bp: tuple[float, ...] = _Z9
     x_bp: tuple[float, float, float] = _Z3
     R_be: tuple[float, ...] = _Z9
@@ -141,16 +141,15 @@ def R_wv(phi):
 
 
 @kernel(inline=True)
-def _put_pose(kin, eta, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, tool_is_wrist):
-    """Write the poses of ``kin`` from the arm's (in b) and the vehicle pose eta (D.1, D.2).
+def _put_pose(kin, x_w, R_wv, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, tool_is_wrist):
+    """Write the poses of ``kin`` from the arm's (in b) and the vehicle's pose: its origin
+    x_w (3-tuple, m, w) and R_wv (9-tuple; (D.1) of the heading for a planar vehicle), (2.14).
 
     tool_is_wrist: R_be is R_bp (the Zebra-Zero), so R_we is R_wp (one product fewer)."""
-    sp, cp = math.sin(eta[2]), math.cos(eta[2])
-    Rw = (sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0)  # R_wv (D.1)
-    x_v = (eta[0], eta[1], 0.0)
+    Rw = R_wv
+    x_v = x_w
     R_wb = mm(Rw, R_vb)
     x_b_w = add(x_v, mv(Rw, x_b_v))
-    kin.sin_phi, kin.cos_phi = sp, cp
     put9(kin.R_wv, Rw)
     put3(kin.x_v_w, x_v)
     put9(kin.R_bp, R_bp)
@@ -177,20 +176,21 @@ def _zebra_pose(q, L1, L2, L3):
 
 
 @kernel(inline=True)
-def kin_pose(kin, q, eta, L1, L2, L3, R_vb, x_b_v):
+def kin_pose(kin, q, x_w, R_wv, L1, L2, L3, R_vb, x_b_v):
     """The poses of ``kin`` for the Zebra-Zero in closed form at q (6,) rad and the vehicle
-    pose eta (3,) (m, m, rad).
+    pose x_w (3-tuple, m), R_wv (9-tuple).
 
     L1, L2, L3: the Zebra-Zero's lengths (m); R_vb 9-tuple, x_b_v 3-tuple: the mounting (D.2).
     :func:`arm_pose` picks this or the serial chain from the run's parameters.
     """
     R_bp, x_bp, R_be, x_be = _zebra_pose(q, L1, L2, L3)
-    _put_pose(kin, eta, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, True)
+    _put_pose(kin, x_w, R_wv, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, True)
 
 
 @kernel(inline=True)
-def arm_pose(kin, p, q, eta):
-    """The poses of ``kin`` at q (n,) and eta (3,) for the arm of the parameter record p.
+def arm_pose(kin, p, q, x_w, R_wv):
+    """The poses of ``kin`` at q (n,) and the vehicle pose x_w (3-tuple, m), R_wv (9-tuple)
+    for the arm of the parameter record p.
 
     ``p.d.arm_kind`` :data:`ARM_CLOSED_FORM`: the Zebra-Zero of ``p.geom`` (as
     :func:`kin_pose`); :data:`ARM_CHAIN`: the serial chain ``p.chain``
@@ -198,20 +198,20 @@ def arm_pose(kin, p, q, eta):
     The mounting is ``p.mount`` (D.2).
     """
     if p.d.arm_kind == ARM_CHAIN:
-        _chain_pose(kin, p, q, eta)
+        _chain_pose(kin, p, q, x_w, R_wv)
     else:
         g = p.geom
-        kin_pose(kin, q, eta, g.L1, g.L2, g.L3, mat33(p.mount.R_vb), vec3(p.mount.x_b_v))
+        kin_pose(kin, q, x_w, R_wv, g.L1, g.L2, g.L3, mat33(p.mount.R_vb), vec3(p.mount.x_b_v))
 
 
 @kernel
-def _chain_pose(kin, p, q, eta):
+def _chain_pose(kin, p, q, x_w, R_wv):
     """:func:`arm_pose` for the chain ``p.chain`` (its own function: the closed form's
     kernel stays as lean as before)."""
     c = p.chain
     R_bp, x_bp, R_be, x_be = chain_fk(q, c.links, c.offsets, c.ends, c.kinds, c.wrist_joint)
     R_vb, x_b_v = mat33(p.mount.R_vb), vec3(p.mount.x_b_v)
-    _put_pose(kin, eta, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, False)
+    _put_pose(kin, x_w, R_wv, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, False)
 
 
 @kernel(inline=True)
@@ -265,3 +265,6 @@ def _chain_jacobians(kin, p, q):
     chain_jacobian(q, c.links, c.offsets, c.ends, c.kinds, c.wrist_joint, kin.J_p, kin.J_e)
     J11, J21, J22 = wrist_blocks(kin.J_p)
     _put_jacobians(kin, J11, J21, J22)
+    if q.shape[0] < 6:  # the tool point only (arm.py, POSITION_ONLY): Je_b alone is inverted
+        s_lo, s_hi = kin.sigma_min, kin.sigma_max
+        kin.cond = s_hi / s_lo if s_lo > 0 else math.inf

@@ -19,7 +19,7 @@ Kernels:
 
 - ``start(st, p, pushes, noise)``: the run's initial state (at rest at q0, eta0, sensor
   settled, controllers reset).
-- ``log_row(row, st, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale)``:
+- ``log_row(row, st, p, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale)``:
   one row of the log; columns from the names of :data:`uvms.signals.SIGNALS`.
 - ``start_controllers(st, p)``: the controllers' part of the start, on any plant's measured
   state (the MuJoCo plant's too, :mod:`uvms.mujoco.run`).
@@ -52,15 +52,22 @@ from uvms.kernels.health import arm_health
 from uvms.kernels.inject import measure_faults
 from uvms.kernels.jit import kernel
 from uvms.kernels.kinematics import Kinematics, arm_jacobians, mat9, vec3
-from uvms.kernels.plant import PlantState, measure, plant_step
-from uvms.kernels.tasks import force_reference, task_reference
+from uvms.kernels.orientation import rot_to_rpy
+from uvms.kernels.plant import ACT_NOMAD, ACT_THRUSTERS, PlantState, measure, plant_step, set_planar_pose
+from uvms.kernels.tasks import force_reference, task_reference, timing
 from uvms.kernels.tool import contact_wrench, tare
-from uvms.kernels.vehicle import VehicleState, contact_reference, nav_check, vehicle_step
+from uvms.kernels.vehicle import (
+    VehicleState,
+    allocate_thrusters,
+    contact_reference,
+    nav_check,
+    vehicle_step,
+)
 from uvms.signals import index_of
 
 __all__ = [
     "RunState", "SimState", "init_sim_state", "start", "start_controllers", "log_row",
-    "diverged", "controller_tick", "control_tick", "check_step", "run_ticks",
+    "diverged", "approach_point", "controller_tick", "control_tick", "check_step", "run_ticks",
 ]
 
 _DIVERGED = int(Fault.DIVERGED)
@@ -105,6 +112,14 @@ C_HOLD = index_of("force_hold")
 C_NAV = index_of("nav_invalid")
 C_TAU_LIM = index_of("tau_limited")
 C_QDD_LIM = index_of("qdd_limited")
+C_VEH_Z = index_of("veh_z")
+C_ATT = index_of("veh_roll", "veh_pitch")
+C_VEH_REF_Z = index_of("veh_ref_z")
+C_NU_ZRP = index_of("veh_w", "veh_p", "veh_q")
+C_TAU_ZRP = index_of("veh_tau_z", "veh_tau_roll", "veh_tau_pitch")
+C_THR = index_of(*(f"thr_{i}" for i in range(1, 9)))
+C_THR_SAT = index_of("thr_saturated")
+C_THR_ALIVE = index_of("thr_alive")
 
 
 @dataclass(frozen=True)
@@ -159,7 +174,8 @@ def _sim_state_template(n: int, hysteresis: bool) -> np.record:
 
 @kernel
 def start(st, p, pushes, noise):
-    """At rest at q0, eta0, the sensor settled under the initial wrench (t = 0)."""
+    """At rest at q0 and the start pose (level, heading eta0[2], height z0), the sensor
+    settled under the initial wrench (t = 0)."""
     ps = st.plant
     d = p.d
     for j in range(ps.q.shape[0]):
@@ -169,7 +185,13 @@ def start(st, p, pushes, noise):
     for j in range(3):
         ps.eta[j] = d.eta0[j]
         ps.eta_dot[j] = 0.0
+    for j in range(6):
         ps.nu[j] = 0.0
+    set_planar_pose(ps)
+    ps.x_w[2] = d.z0
+    for j in range(ps.thr_alive.shape[0]):
+        ps.thr_alive[j] = 1.0
+        ps.thr_f[j] = 0.0
     ps.sensor.noise_i = 0.0
     ps.sensor.m_last = -1.0
     measure(ps, st.kin, p, pushes, noise, 0.0, True)
@@ -195,7 +217,7 @@ def start_controllers(st, p):
 
 
 @kernel
-def log_row(row, st, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale):
+def log_row(row, st, p, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale):
     """Write one log row (columns by signal name)."""
     ps = st.plant
     o = ps.w_meas  # what the controllers read (with injected faults)
@@ -210,12 +232,15 @@ def log_row(row, st, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, 
         row[C_TORQUE + j] = o[3 + j]
         row[C_EP + j] = e_x_r[j]
         row[C_RIGID + j] = ps.x_rigid_w[j]
-        row[C_NU + j] = ps.nu[j]
-        row[C_TAU + j] = vs.tau[j]
         row[C_PUSH + j] = ps.push_w[j]
-    for j in range(ps.q.shape[0]):
-        row[C_Q + j] = ps.q[j]
-        row[C_U + j] = st.arm.u[j]
+        row[C_NU_ZRP + j] = ps.nu[2 + j]
+        row[C_TAU_ZRP + j] = vs.tau[2 + j]
+    row[C_NU], row[C_NU + 1], row[C_NU + 2] = ps.nu[0], ps.nu[1], ps.nu[5]
+    row[C_TAU], row[C_TAU + 1], row[C_TAU + 2] = vs.tau[0], vs.tau[1], vs.tau[5]
+    n = ps.q.shape[0]
+    for j in range(6):  # an arm of fewer joints logs the others as 0
+        row[C_Q + j] = ps.q[j] if j < n else 0.0
+        row[C_U + j] = st.arm.u[j] if j < n else 0.0
     row[C_VEH_FORCE] = ps.tau_e6[0]
     row[C_VEH_FORCE + 1] = ps.tau_e6[1]
     row[C_FORCE_REF] = -f_d
@@ -243,6 +268,18 @@ def log_row(row, st, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, 
     row[C_NAV] = vs.nav_invalid
     row[C_TAU_LIM] = vs.tau_limited
     row[C_QDD_LIM] = st.arm.qdd_limited
+    row[C_VEH_Z] = ps.x_w[2]
+    att = rot_to_rpy(mat9(ps.R_wv), 0)  # about x_v (pitch), y_v (roll), z_v: (B.3)
+    row[C_ATT] = att[1]
+    row[C_ATT + 1] = att[0]
+    row[C_VEH_REF_Z] = vs.z_ref
+    thr = p.rov.actuation == ACT_THRUSTERS
+    alive = 0.0
+    for j in range(vs.thr_u.shape[0]):
+        row[C_THR + j] = vs.thr_u[j] if thr else 0.0
+        alive += vs.thr_alive[j] if thr else 0.0
+    row[C_THR_SAT] = 1.0 if thr and vs.thr_scale < 1.0 else 0.0
+    row[C_THR_ALIVE] = alive
 
 
 @kernel
@@ -284,14 +321,14 @@ def diverged(st, bounds):
     if (
         _within(ps.q, 0, ps.q.shape[0], bounds[0])
         and _within(ps.q_dot, 0, ps.q_dot.shape[0], bounds[1])
-        and _within(ps.eta, 0, 2, bounds[2])
+        and _within(ps.x_w, 0, 3, bounds[2])
         and _within(ps.eta, 2, 1, bounds[3])
         and _within(ps.eta_dot, 0, 3, bounds[4])
-        and _within(ps.nu, 0, 3, bounds[5])
+        and _within(ps.nu, 0, 6, bounds[5])
         and _within(ps.x_rigid_w, 0, 3, bounds[6])
         and _within(ps.sensor.out, 0, 6, bounds[7])
         and _within(ps.tau_e6, 0, 6, bounds[8])
-        and _within(st.veh.tau, 0, 3, bounds[9])
+        and _within(st.veh.tau, 0, 6, bounds[9])
         and _within(ps.f_w, 0, 3, bounds[10])
         and _within(ps.push_w, 0, 3, bounds[11])
     ):
@@ -299,17 +336,31 @@ def diverged(st, bounds):
     return (  # which one, and its peak
         _check(r, 0, ps.q, 0, ps.q.shape[0], bounds[0])
         or _check(r, 1, ps.q_dot, 0, ps.q_dot.shape[0], bounds[1])
-        or _check(r, 2, ps.eta, 0, 2, bounds[2])
+        or _check(r, 2, ps.x_w, 0, 3, bounds[2])
         or _check(r, 3, ps.eta, 2, 1, bounds[3])
         or _check(r, 4, ps.eta_dot, 0, 3, bounds[4])
-        or _check(r, 5, ps.nu, 0, 3, bounds[5])
+        or _check(r, 5, ps.nu, 0, 6, bounds[5])
         or _check(r, 6, ps.x_rigid_w, 0, 3, bounds[6])
         or _check(r, 7, ps.sensor.out, 0, 6, bounds[7])
         or _check(r, 8, ps.tau_e6, 0, 6, bounds[8])
-        or _check(r, 9, st.veh.tau, 0, 3, bounds[9])
+        or _check(r, 9, st.veh.tau, 0, 6, bounds[9])
         or _check(r, 10, ps.f_w, 0, 3, bounds[10])
         or _check(r, 11, ps.push_w, 0, 3, bounds[11])
     )
+
+
+@kernel
+def approach_point(p, ref_x, t):
+    """The tool point the vehicle's reference (4.48) is computed from at t (s): ref_x (w, m),
+    less ``vehicle.approach_m`` (1 - s(t)) along the tool's axis at the start, s the quintic
+    over ``vehicle.approach_s`` (ref_x itself without an approach)."""
+    a = p.vehicle.approach_m
+    if a <= 0.0:
+        return ref_x
+    s, _ = timing(p.approach, t)
+    k = a * (1.0 - s)
+    z = p.d.R0  # the tool's axis z_e at the start: the third column of R_we0
+    return (ref_x[0] - k * z[2], ref_x[1] - k * z[5], ref_x[2] - k * z[8])
 
 
 @kernel
@@ -340,11 +391,17 @@ def controller_tick(st, p, t, arm_tick, veh_tick, log):
         if coord:  # (4.48) from the measured contact
             cs = st.con
             x_v = contact_reference(vec3(cs.x_ref), vec3(kin.x_e_w), vec3(cs.est.n))
-            vehicle_step(st.veh, p, kin, ps.eta_meas, w, x_v, mat9(cs.R_ref))
+            vehicle_step(st.veh, p, kin, ps.x_w_meas, ps.R_wv_meas, w, x_v, mat9(cs.R_ref))
         else:
-            vehicle_step(st.veh, p, kin, ps.eta_meas, w, ref_x, ref_R)
+            vehicle_step(st.veh, p, kin, ps.x_w_meas, ps.R_wv_meas, w,
+                         approach_point(p, ref_x, t), ref_R)  # fmt: skip
+        if p.rov.actuation == ACT_THRUSTERS:
+            allocate_thrusters(st.veh, p, t)
     if arm_tick:
-        f_d, f_d_dot = force_reference(p.task.force_n, p.task.force_ramp_s, t)
+        f_d, f_d_dot = 0.0, 0.0
+        if t >= p.task.force_start_s:
+            f_d, f_d_dot = force_reference(p.task.force_n, p.task.force_ramp_s,
+                                           t - p.task.force_start_s)  # fmt: skip
         normal, has_normal = (0.0, 0.0, 0.0), False
         if coord:  # the surface estimated, never read from p.surface
             ref_x, ref_xd, ref_R, ref_omega, f_d, f_d_dot, normal, app, app_v, lost = (
@@ -364,7 +421,7 @@ def controller_tick(st, p, t, arm_tick, veh_tick, log):
         if st.veh.nav_invalid != 0.0:  # invalid navigation: the force axes hold
             st.arm.hold = 1.0
         e_x_r, e_f_z, ori, dls, lim, cond, scale, _ = arm_step_full(
-            st.arm, p, kin, ps.q_meas, ps.eta_dot_meas, w, ref_x, ref_xd, ref_R,
+            st.arm, p, kin, ps.q_meas, ps.v_w_meas, ps.omega_w_meas, w, ref_x, ref_xd, ref_R,
             ref_omega, f_d, f_d_dot, normal, has_normal,
         )  # fmt: skip
         limited = lim or run.limited_since_log != 0.0
@@ -376,7 +433,7 @@ def controller_tick(st, p, t, arm_tick, veh_tick, log):
         run.n_limited += 1.0 if limited else 0.0
         run.n_saturated += 1.0 if sat else 0.0
         r = int(run.row)
-        log_row(log[r], st, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond,
+        log_row(log[r], st, p, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond,
                 scale)  # fmt: skip
         run.row = r + 1
         if st.arm.fault != 0:  # latched by the controller, which commanded u = 0
@@ -446,7 +503,7 @@ def run_ticks(st_a, p_a, pushes, noise, log, k_stop):
     while k < k_end:
         if control_tick(st, p, k, log):
             return True
-        plant_step(ps, kin, p, pushes, noise, st.arm.u, st.veh.tau, (k + 1) * dt)
+        plant_step(ps, kin, p, pushes, noise, st.arm.u, st.veh.tau, st.veh.thr_u, (k + 1) * dt)
         k += 1
         if check_step(st, p, k):
             return True

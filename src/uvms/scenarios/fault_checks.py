@@ -1,10 +1,10 @@
 """Load-time check of a scenario's ``[[faults]]`` against its plant.
 
-A scenario's plants (the thesis's planar ROV on the Nomad, reduced model (3.12)-(3.14), and
-the MuJoCo plant) have no thrusters: a ``thruster_fail`` fault would change nothing, so it is
-refused when the scenario is built, naming the table. Thruster faults belong to the 6-DOF
-BlueROV2 cases (:class:`uvms.sim.hull_cleaning.HullCleaning`, ``uvms reproduce --suite
-bluerov --case-file FILE``). Called by :class:`uvms.scenarios.schema.Scenario`.
+A ``thruster_fail`` fault needs thrusters (``rov.actuation = "thrusters"``): on the Nomad's
+emulation or a wrench-actuated model it would change nothing, so it is refused when the
+scenario is built, naming the table. Thrusters failed together must leave the others able
+to produce every wrench (the allocation's B W B^T invertible), or the run could not go on:
+refused too. Called by :class:`uvms.scenarios.schema.Scenario`.
 """
 
 from __future__ import annotations
@@ -15,13 +15,35 @@ __all__ = ["check_plant_faults"]
 
 
 def check_plant_faults(scenario: Any) -> None:
-    """Raise ``ValueError`` naming ``faults.I.kind`` (I 0-based, the loader's key path) for
-    the first ``thruster_fail`` fault of ``scenario`` (a
-    :class:`~uvms.scenarios.schema.Scenario`): its plants have no thrusters."""
-    for i, f in enumerate(scenario.faults):
-        if f.kind == "thruster_fail":
+    """Raise ``ValueError`` naming ``faults.I.kind`` (I 0-based, the loader's key path) for a
+    ``thruster_fail`` fault of ``scenario`` (a :class:`~uvms.scenarios.schema.Scenario`)
+    whose plant has no thrusters, or naming ``faults`` when the thrusters failed together at
+    some fault's start leave a wrench the others cannot produce."""
+    thr = [f for f in scenario.faults if f.kind == "thruster_fail"]
+    if not thr:
+        return
+    if scenario.rov.actuation != "thrusters":
+        i = next(i for i, f in enumerate(scenario.faults) if f.kind == "thruster_fail")
+        raise ValueError(
+            f"faults.{i}.kind: 'thruster_fail' needs thrusters, and this scenario's vehicle is "
+            f"actuated by {scenario.rov.actuation!r}; set rov.actuation = \"thrusters\" "
+            "(the BlueROV2 Heavy, e.g. the built-in hull-cleaning)"
+        )
+    import numpy as np
+
+    from uvms.vehicles.thrusters import allocation_pinv, bluerov2_heavy_thrusters
+
+    layout = bluerov2_heavy_thrusters()
+    for f in thr:  # the set failed together is largest at some fault's start
+        alive = np.ones(layout.n)
+        for g in thr:
+            if g.start_s <= f.start_s < g.start_s + g.duration_s:
+                alive[g.thruster - 1] = 0.0
+        try:
+            allocation_pinv(layout, alive)
+        except ValueError:
+            dead = ", ".join(str(i + 1) for i in np.flatnonzero(alive == 0.0))
             raise ValueError(
-                f"faults.{i}.kind: 'thruster_fail' needs thrusters, and this scenario's plant "
-                "(the planar ROV of the thesis, or MuJoCo) has none; the BlueROV2 cases take "
-                "it (uvms reproduce --suite bluerov --case-file FILE)"
-            )
+                f"faults: thrusters {dead} failed together (at {f.start_s:g} s) leave a wrench "
+                "the others cannot produce"
+            ) from None

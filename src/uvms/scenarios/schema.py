@@ -28,6 +28,7 @@ __all__ = [
     "VehicleSpec",
     "RovSpec",
     "NomadSpec",
+    "ThrusterSpec",
     "SensorSpec",
     "PushSpec",
     "FaultSpec",
@@ -159,6 +160,9 @@ class TaskSpec:
     expected_normal: the surface's outward unit normal (w) the operator expects, used only by
     ``arm.coordination = "contact"`` to approach (it may be wrong; the controller estimates
     the real one); omitted, the approach goes along the tool's axis at the start.
+    start_m: where the path starts (w, m), the tool's rotation at the start kept; omitted, at
+    the tool's start point (the thesis). force_start_s: the force reference is 0 until this
+    time (s), then rises over force_ramp_s.
     """
 
     kind: str = _options("hold", "line", "circle")
@@ -169,9 +173,14 @@ class TaskSpec:
     force_n: float = 0.0
     force_ramp_s: float = 0.0
     expected_normal: tuple[float, float, float] | None = None
+    start_m: tuple[float, float, float] | None = None
+    force_start_s: float = 0.0
 
     def __post_init__(self) -> None:
         _check_option(self, "kind")
+        if self.start_m is not None:
+            _set(self, "start_m", _vec("start_m", self.start_m, 3))
+        _set(self, "force_start_s", _validate.non_negative("force_start_s", self.force_start_s))
         if self.expected_normal is not None:
             _vec("expected_normal", self.expected_normal, 3)
             _set(
@@ -293,7 +302,11 @@ class ArmSpec:
     (frame b, mounted as T_vb of D.2) to ``tip_link`` (the tool tip e), both required with
     ``urdf``; ``wrist_link`` the wrist centre p of a spherical wrist (the decoupled law needs
     it), or omitted. The package's own file is ``uvms/data/zebra_zero.urdf`` (links
-    ``base_link``, ``wrist_link``, ``tool_link``).
+    ``base_link``, ``wrist_link``, ``tool_link``). mount_xyz_m, mount_rpy_deg: where the arm's
+    base b sits on the vehicle, x_b_v (m) and the RPY angles of R_vb (deg, R = Rz Ry Rx, B.1);
+    omitted, the ZENOM's mounting (D.2). An arm of fewer than six joints (the Reach Alpha 5)
+    controls the tool point only (its first three joints, the others held): the vehicle's
+    attitude gives the tool its direction.
     """
 
     period_s: float = 0.007
@@ -316,6 +329,8 @@ class ArmSpec:
     sensor_max_bad_frames: int = 3
     cond_slow: float = 100.0
     cond_stop: float = 1000.0
+    mount_xyz_m: tuple[float, float, float] | None = None
+    mount_rpy_deg: tuple[float, float, float] | None = None
     urdf: str | None = None
     base_link: str | None = None
     tip_link: str | None = None
@@ -333,6 +348,11 @@ class ArmSpec:
     def __post_init__(self) -> None:
         _set(self, "period_s", _validate.positive("period_s", self.period_s))
         _check_option(self, "coordination")
+        if (self.mount_xyz_m is None) != (self.mount_rpy_deg is None):
+            raise ValueError("mount_xyz_m: give mount_xyz_m and mount_rpy_deg together")
+        if self.mount_xyz_m is not None:
+            _set(self, "mount_xyz_m", _vec("mount_xyz_m", self.mount_xyz_m, 3))
+            _set(self, "mount_rpy_deg", _vec("mount_rpy_deg", self.mount_rpy_deg, 3))
         for name in ("sensor_stale_periods", "max_gap_periods"):
             v = _validate.positive(name, getattr(self, name))
             if v < 1.0:
@@ -415,6 +435,16 @@ class VehicleSpec:
     tau_max: the thrusters' bound on |tau| per axis (N, N, N m; 0: none), with clamping
     anti-windup. nav_stale_periods: navigation older than this many periods, or not finite,
     is invalid: tau = 0, integrators frozen, NAV_INVALID (docs/safety.md).
+
+    A 6-DOF vehicle (``rov.model = "bluerov2_heavy"``) also controls its depth and attitude:
+    ``heave_roll_pitch_gains`` the PID (6.6) on (z_v, the rotation about x_v, about y_v) of the
+    error in v (0 for the planar thesis: those axes do not move); the reference attitude is
+    level (roll and pitch 0) at the heading of (4.49). ``restoring_feedforward``: add g(R_wv) of
+    (3.1), cancelling weight and buoyancy. ``contact_feedforward``: subtract the measured
+    contact wrench tau_E (4.51), so the vehicle holds its place against the press.
+    approach_m, approach_s: the tool point the vehicle's reference (4.48) is computed from
+    starts ``approach_m`` back from the task's along the tool's axis at the start and comes to
+    it along a quintic over ``approach_s`` (0: none, the thesis).
     """
 
     period_s: float = 0.14
@@ -428,9 +458,21 @@ class VehicleSpec:
     alignment_filter_s: float = 1.0
     tau_max: tuple[float, float, float] = (0.0, 0.0, 0.0)
     nav_stale_periods: float = 3.0
+    heave_roll_pitch_gains: Gains = field(default_factory=Gains)
+    restoring_feedforward: bool = False
+    contact_feedforward: bool = False
+    approach_m: float = 0.0
+    approach_s: float = 0.0
 
     def __post_init__(self) -> None:
         _set(self, "period_s", _validate.positive("period_s", self.period_s))
+        for name in ("restoring_feedforward", "contact_feedforward"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name}: expected true or false, got {getattr(self, name)!r}")
+        for name in ("approach_m", "approach_s"):
+            _set(self, name, _validate.non_negative(name, getattr(self, name)))
+        if self.approach_m > 0.0 and self.approach_s == 0.0:
+            raise ValueError("approach_s: must be > 0 with approach_m > 0 (the approach's time)")
         tau_max = _vec("tau_max", self.tau_max, 3)
         if any(v < 0 for v in tau_max):
             raise ValueError(f"tau_max: each entry must be >= 0 (0: no bound), got {tau_max!r}")
@@ -463,17 +505,49 @@ class VehicleSpec:
 
 @dataclass(frozen=True)
 class RovSpec:
-    """The emulated ROV, reduced model (3.12)-(3.14); defaults: table 6.1.
+    """The vehicle's model (3.1) and how it is actuated; defaults: the thesis (table 6.1).
 
-    m: masses and inertia with added mass (kg, kg, kg m^2), each > 0. d_lin: linear damping,
-    each > 0 (D positive definite, 3.5b); d_quad: quadratic damping, each >= 0.
+    model: "reduced", the thesis's model (3.12)-(3.14) of surge, sway and yaw, which is (3.1)
+    restricted to the plane (diagonal M, no restoring forces): ``m`` masses and inertia with
+    added mass (kg, kg, kg m^2), each > 0, ``d_lin`` linear damping, each > 0 (D positive
+    definite, 3.5b), ``d_quad`` quadratic damping, each >= 0 (on x_v, y_v and about z_v); or
+    "bluerov2_heavy", the full (3.1) with restoring forces of the BlueROV2 Heavy from the
+    published set ``parameters``: "vonbenzon2022" (von Benzon et al. 2022) or "wu2018"
+    (Wu 2018), :meth:`uvms.vehicles.rov6.Rov6Params.bluerov2_heavy` (m, d_lin, d_quad unused).
+    actuation: "nomad" (the thesis: the Nomad XR4000 follows the emulated ROV's velocity,
+    fig. 3.5; the reduced model only), "wrench" (the controller's tau acts on the model
+    directly) or "thrusters" (tau allocated to the thrusters of ``[thrusters]``, through their
+    curve and lag; the BlueROV2 Heavy only).
+    current_w: the ocean current in w (m/s), constant and irrotational (3.1 on the relative
+    velocity); in the plane (z = 0) for the reduced model.
     """
 
     m: tuple[float, float, float] = (215.0, 265.0, 80.0)
     d_lin: tuple[float, float, float] = (70.0, 100.0, 50.0)
     d_quad: tuple[float, float, float] = (100.0, 200.0, 100.0)
+    model: str = _options("reduced", "bluerov2_heavy")
+    parameters: str = _options("vonbenzon2022", "wu2018")
+    actuation: str = _options("nomad", "wrench", "thrusters")
+    current_w: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
+        for name in ("model", "parameters", "actuation"):
+            _check_option(self, name)
+        _set(self, "current_w", _vec("current_w", self.current_w, 3))
+        if self.model == "reduced" and self.current_w[2] != 0.0:
+            raise ValueError(
+                f"current_w: the reduced model moves in the plane; z must be 0, got {self.current_w!r}"
+            )
+        if self.actuation == "nomad" and self.model != "reduced":
+            raise ValueError(
+                'actuation: "nomad" emulates the planar reduced model; a 6-DOF model takes '
+                '"wrench" or "thrusters"'
+            )
+        if self.actuation == "thrusters" and self.model != "bluerov2_heavy":
+            raise ValueError(
+                'actuation: "thrusters" are the BlueROV2 Heavy\'s eight T200; set '
+                'model = "bluerov2_heavy"'
+            )
         for name in ("m", "d_lin", "d_quad"):
             v = _vec(name, getattr(self, name), 3)
             if name != "d_quad" and any(x <= 0 for x in v):
@@ -496,6 +570,21 @@ class NomadSpec:
     def __post_init__(self) -> None:
         for name in ("tau_s", "v_max", "omega_max", "a_max", "alpha_max"):
             _set(self, name, _validate.positive(name, getattr(self, name)))
+
+
+@dataclass(frozen=True)
+class ThrusterSpec:
+    """The thrusters of ``rov.actuation = "thrusters"``: ``layout`` "bluerov2_heavy" (its eight
+    T200 at 16 V, vectored and vertical, :func:`uvms.vehicles.thrusters.bluerov2_heavy_thrusters`),
+    ``time_constant_s`` the thrust's first-order lag (s, >= 0; 0: none; assumed 0.1 s)."""
+
+    layout: str = _options("bluerov2_heavy")
+    time_constant_s: float = 0.1
+
+    def __post_init__(self) -> None:
+        _check_option(self, "layout")
+        _set(self, "time_constant_s",
+             _validate.non_negative("time_constant_s", self.time_constant_s))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -601,9 +690,8 @@ class FaultSpec:
     "thruster_fail" is not a measurement fault but the plant's: thruster ``thruster`` (1..8,
     the column thr_N) gives no thrust from start_s for duration_s, and the allocation is
     recomputed over the others; afterwards it is commanded again. A duration past the run's
-    end (e.g. ``duration_s = 1e9``) keeps it failed until the end. Only the 6-DOF BlueROV2
-    cases have thrusters (:class:`uvms.sim.hull_cleaning.HullCleaning`); a scenario refuses
-    it at load (:mod:`uvms.scenarios.fault_checks`).
+    end (e.g. ``duration_s = 1e9``) keeps it failed until the end. Only a vehicle with
+    thrusters (``rov.actuation = "thrusters"``) takes it (:mod:`uvms.scenarios.fault_checks`).
     """
 
     kind: str = field(default="", metadata={"choices": FAULT_KINDS})  # required
@@ -663,7 +751,7 @@ class StabilitySpec:
 class Scenario:
     """One run. duration_s > 0; plant_dt_s > 0 (default 1 ms) must divide both control
     periods into whole ticks. q0_deg: initial joints (deg), default q* (6.4); vehicle0: initial
-    (x m, y m, yaw deg) of D.1. tip_stiffness: K of the compliant tip (N/m, D.3).
+    (x m, y m, yaw deg) of D.1, level, at height vehicle0_z (m, z up). tip_stiffness: K of the compliant tip (N/m, D.3).
     stability: when the run counts as diverged (:class:`StabilitySpec`)."""
 
     name: str = "custom"
@@ -672,6 +760,7 @@ class Scenario:
     plant_dt_s: float = 0.001
     q0_deg: tuple[float, ...] = Q_STAR_DEG
     vehicle0: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    vehicle0_z: float = 0.0
     tip_stiffness: float = 800.0
     surface: SurfaceSpec = field(default_factory=SurfaceSpec)
     task: TaskSpec = field(default_factory=TaskSpec)
@@ -679,6 +768,7 @@ class Scenario:
     vehicle: VehicleSpec = field(default_factory=VehicleSpec)
     rov: RovSpec = field(default_factory=RovSpec)
     nomad: NomadSpec = field(default_factory=NomadSpec)
+    thrusters: ThrusterSpec = field(default_factory=ThrusterSpec)
     sensor: SensorSpec = field(default_factory=SensorSpec)
     pushes: tuple[PushSpec, ...] = ()
     stability: StabilitySpec = field(default_factory=StabilitySpec)
@@ -708,6 +798,9 @@ class Scenario:
             tuple(float(v) for v in _validate.vector("q0_deg", self.q0_deg, len(self.q0_deg))),
         )
         _set(self, "vehicle0", _vec("vehicle0", self.vehicle0, 3))
+        _set(self, "vehicle0_z", _validate.finite_scalar("vehicle0_z", self.vehicle0_z))
+        if self.rov.model == "reduced" and self.vehicle0_z != 0.0:
+            raise ValueError("vehicle0_z: the reduced model moves in the plane z = 0")
         _set(self, "tip_stiffness", _validate.positive("tip_stiffness", self.tip_stiffness))
         if self.task.kind == "circle" and self.surface.kind != "cylinder":
             raise ValueError(
@@ -722,4 +815,4 @@ class Scenario:
         if not math.isfinite(self.duration_s / dt) or self.duration_s / dt > 1e8:
             raise ValueError(f"duration_s: {self.duration_s / dt:.3g} plant steps is too many")
         check_force_set_point(self)  # below the force limit and the sensor's range
-        check_plant_faults(self)  # no thruster_fail: this plant has no thrusters
+        check_plant_faults(self)  # thruster_fail needs thrusters

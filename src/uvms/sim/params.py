@@ -3,9 +3,9 @@
 :func:`build_params` turns a :class:`uvms.scenarios.schema.Scenario` (plus the arm and its
 mounting) into what :func:`uvms.kernels.loop.run_ticks` takes: ``p`` one record whose fields
 are the records of the scenario's tables (``p.arm``, ``p.vehicle``, ``p.rov``, ``p.nomad``,
-``p.sensor``, ``p.task``, ``p.surface``, ``p.stability``; dtypes by
+``p.sensor``, ``p.task``, ``p.surface``, ``p.stability``, ``p.thrusters``; dtypes by
 :mod:`uvms.kernels.records`, so ``p.arm.position.kp``, ``p.task.timing.profile`` (an index)),
-the arm's geometry ``p.geom`` (:class:`ZebraZeroParams`: L1, L2, L3, q_min, q_max; for a
+the arm's geometry ``p.geom`` (:class:`ArmGeom`: L1, L2, L3, q_min, q_max; for a
 URDF arm its limits), its serial chain ``p.chain`` (:func:`uvms.arms.chain_params
 .chain_record_dtype`, zero for the closed-form Zebra-Zero; ``p.d.arm_kind`` says which), the
 mounting ``p.mount`` (R_vb (3, 3), x_b_v) and the numbers derived from them ``p.d``
@@ -29,7 +29,7 @@ from uvms.arms.base import Arm
 from uvms.arms.chain_params import ChainParams, chain_record_dtype
 from uvms.arms.select import check_fits
 from uvms.arms.urdf import UrdfArm
-from uvms.arms.zebra_zero import ZebraZero, ZebraZeroParams
+from uvms.arms.zebra_zero import ZebraZero
 from uvms.contact import Cylinder, ForceSensorParams, Plane
 from uvms.faults import state_bounds
 from uvms.frames import Mounting, pose_in_world
@@ -37,8 +37,20 @@ from uvms.kernels import chain, linalg, records, zebra
 from uvms.kernels.inject import fault_table
 from uvms.kernels.kinematics import ARM_CHAIN, ARM_CLOSED_FORM
 from uvms.kernels.records import floats
-from uvms.scenarios.schema import Q_STAR_DEG, PushSpec, Scenario, SurfaceSpec
+from uvms.scenarios.schema import (
+    Q_STAR_DEG,
+    PushSpec,
+    RovSpec,
+    Scenario,
+    SurfaceSpec,
+    ThrusterSpec,
+    TimingSpec,
+    VehicleSpec,
+)
+from uvms.spatial import rpy_to_rot
 from uvms.tasks import task_from_spec
+from uvms.vehicles.rov6 import Rov6Params
+from uvms.vehicles.thrusters import bluerov2_heavy_thrusters
 
 __all__ = [
     "Derived",
@@ -54,7 +66,65 @@ __all__ = [
     "run_start",
     "build_plant",
     "qdd_max_of",
+    "ArmGeom",
+    "vehicle_model",
+    "mounting_of",
+    "platform_records",
 ]
+
+#: The published parameter sets of ``rov.parameters`` -> the names of
+#: :meth:`uvms.vehicles.rov6.Rov6Params.bluerov2_heavy`.
+_SOURCES = {"vonbenzon2022": "von_benzon2022", "wu2018": "wu2018"}
+
+
+def vehicle_model(rov: RovSpec) -> Rov6Params:
+    """The 6-DOF model (3.1) of the scenario's ``[rov]`` table: the BlueROV2 Heavy of
+    ``rov.parameters``, or the thesis's reduced model (3.12)-(3.14) as (3.1) restricted to the
+    plane: M = diag(m1, m2, 1, 1, 1, m3), D = diag(d_lin) likewise (the unit entries belong
+    to heave, roll and pitch, which carry no motion: the plant applies tau on X, Y, N only),
+    no restoring forces (W = B = 0)."""
+    if rov.model == "bluerov2_heavy":
+        return Rov6Params.bluerov2_heavy(source=_SOURCES[rov.parameters])
+    m, dl, dq = rov.m, rov.d_lin, rov.d_quad
+    return Rov6Params(
+        M=np.diag([m[0], m[1], 1.0, 1.0, 1.0, m[2]]),
+        D_lin=np.diag([dl[0], dl[1], 1.0, 1.0, 1.0, dl[2]]),
+        d_quad=np.array([dq[0], dq[1], 0.0, 0.0, 0.0, dq[2]]), W=0.0, B=0.0,
+    )  # fmt: skip
+
+
+def platform_records(
+    rov: RovSpec, thrusters: ThrusterSpec, vehicle: VehicleSpec
+) -> dict[str, object]:
+    """The vehicle's part of the parameter record: ``rov_model`` (:func:`vehicle_model`),
+    ``thr`` the thrusters of ``[thrusters]`` (present, and unused, on every platform: one
+    record layout), ``approach`` the quintic timing of ``vehicle.approach_s``."""
+    return {
+        "rov_model": vehicle_model(rov).record,
+        "thr": bluerov2_heavy_thrusters(time_constant_s=thrusters.time_constant_s).record,
+        "approach": TimingSpec(0.0, max(vehicle.approach_s, 1e-3), "quintic", 0.0),
+    }
+
+
+def mounting_of(s: Scenario) -> Mounting:
+    """The arm's mounting on the vehicle: ``arm.mount_xyz_m`` and ``arm.mount_rpy_deg``
+    (R_vb = Rz Ry Rx of the angles, B.1), or the ZENOM's (D.2) when they are omitted."""
+    if s.arm.mount_xyz_m is None:
+        return Mounting()
+    return Mounting(rpy_to_rot(np.radians(s.arm.mount_rpy_deg)), np.array(s.arm.mount_xyz_m))
+
+
+@dataclass(frozen=True)
+class ArmGeom:
+    """The arm's numbers in the parameter record (``p.geom``): the Zebra-Zero's lengths L1,
+    L2, L3 (m; zero for a chain, which ``p.chain`` describes) and the joint limits q_min,
+    q_max (n,) rad."""
+
+    L1: float = 0.0
+    L2: float = 0.0
+    L3: float = 0.0
+    q_min: tuple[float, ...] = ()
+    q_max: tuple[float, ...] = ()
 
 
 def build_surface(spec: SurfaceSpec) -> Plane | Cylinder | None:
@@ -84,6 +154,14 @@ def preferred_posture(arm: Arm, posture: str, q0: np.ndarray | None = None) -> n
     when it does, else from q0 ((n,) rad, the run's start; the wrist joints, which |det J_p|
     does not see, stay there).
     """
+    if arm.n < 6:  # the tool point's arm (the Reach Alpha 5): max |det J11| over q2, q3
+        if posture == "thesis":
+            raise ValueError(
+                f'vehicle.posture: "thesis" is the Zebra-Zero\'s q* (6.4); this arm has {arm.n} '
+                'joints: use "optimal"'
+            )
+        q_opt, _ = optimize_posture(arm, free_joints=[1, 2], q0=q0, columns=[0, 1, 2])
+        return np.asarray(q_opt)
     q_thesis = np.radians(Q_STAR_DEG)
     fits = q_thesis.shape == (arm.n,) and (
         isinstance(arm, ZebraZero) or arm.within_limits(q_thesis)
@@ -120,9 +198,15 @@ def run_start(s: Scenario, arm: Arm, mounting: Mounting) -> RunStart:
         raise ValueError(f"q0_deg: {list(s.q0_deg)} is outside the joint limits")
     eta0 = np.array([s.vehicle0[0], s.vehicle0[1], math.radians(s.vehicle0[2])])
     T_we0 = pose_in_world(arm.fk(q0), eta0, mounting)
+    T_we0[2, 3] += s.vehicle0_z
     axis = (None, None) if s.surface.kind != "cylinder" else (s.surface.point, s.surface.axis)
-    task = task_from_spec(s.task, T_we0[:3, 3], T_we0[:3, :3], *axis)
+    task = task_from_spec(s.task, task_start(s, T_we0), T_we0[:3, :3], *axis)
     return RunStart(q0, eta0, T_we0, task, preferred_posture(arm, s.vehicle.posture, q0))
+
+
+def task_start(s: Scenario, T_we0: np.ndarray) -> np.ndarray:
+    """(3,) m, w: where the task's path starts, ``task.start_m`` or the tool's start point."""
+    return T_we0[:3, 3].copy() if s.task.start_m is None else np.array(s.task.start_m)
 
 
 def build_plant(s: Scenario, arm: Arm, mounting: Mounting, surface: object = None):  # noqa: ANN201
@@ -181,6 +265,7 @@ class Derived:
     bounds: tuple[float, ...] = (0.0,) * 12
     arm_kind: int = ARM_CLOSED_FORM
     qdd_max: tuple[float, ...] = (0.0,) * 6
+    z0: float = 0.0
 
 
 def qdd_max_of(spec, n: int) -> tuple[float, ...]:  # noqa: ANN001
@@ -200,20 +285,21 @@ class Params(NamedTuple):
     w_star: float
 
 
-LOOP_JOINTS = 6  # the loop's arm: six joints (the log's q1..q6, u1..u6)
+LOOP_JOINTS = 6  # the loop's arm: at most six joints (the log's q1..q6, u1..u6)
+MIN_JOINTS = 3  # the tool point needs three
 
 
 def _chain_of(s: Scenario, arm: Arm) -> ChainParams | None:
-    """The checked chain of a :class:`UrdfArm` (six joints, fitting ``s``), None for the
-    closed-form Zebra-Zero; ValueError naming ``arm`` or the ``arm.*`` key otherwise."""
+    """The checked chain of a :class:`UrdfArm` (three to six joints, fitting ``s``), None for
+    the closed-form Zebra-Zero; ValueError naming ``arm`` or the ``arm.*`` key otherwise."""
     if isinstance(arm, ZebraZero):
         return None
     if not isinstance(arm, UrdfArm):
         raise ValueError(f"arm: expected a ZebraZero or a UrdfArm, got {type(arm).__name__}")
-    if arm.n != LOOP_JOINTS:
+    if not MIN_JOINTS <= arm.n <= LOOP_JOINTS:
         raise ValueError(
-            f"arm.urdf: the chain in {arm.path} has {arm.n} joints; the loop runs "
-            f"{LOOP_JOINTS}-joint arms"
+            f"arm.urdf: the chain in {arm.path} has {arm.n} joints; the loop runs arms of "
+            f"{MIN_JOINTS} to {LOOP_JOINTS} joints (fewer than six: the tool point only)"
         )
     return check_fits(s, arm)  # (uvms.arms.select: joint counts, law, orientation)
 
@@ -221,13 +307,15 @@ def _chain_of(s: Scenario, arm: Arm) -> ChainParams | None:
 def arm_part(arm: Arm, cp: ChainParams | None):  # noqa: ANN201
     """(geom, chain record, arm_kind): the arm's part of the parameter record.
 
-    The Zebra-Zero (cp None): its :class:`ZebraZeroParams`, a zero chain record. A
-    :class:`UrdfArm`: its chain ``cp`` in ``p.chain``, its limits in ``p.geom`` (whose
-    lengths L1..L3, the Zebra-Zero's defaults, then go unread).
+    The Zebra-Zero (cp None): its lengths and limits as :class:`ArmGeom`, a zero chain
+    record. A :class:`UrdfArm`: its chain ``cp`` in ``p.chain``, its limits in ``p.geom``.
     """
+    lo, hi = floats(arm.q_min), floats(arm.q_max)
     if cp is None:
-        return arm.params, records.zeros(chain_record_dtype(LOOP_JOINTS)), ARM_CLOSED_FORM
-    return ZebraZeroParams(q_min=arm.q_min, q_max=arm.q_max), cp.record(), ARM_CHAIN
+        P = arm.params
+        geom = ArmGeom(P.L1, P.L2, P.L3, lo, hi)
+        return geom, records.zeros(chain_record_dtype(LOOP_JOINTS)), ARM_CLOSED_FORM
+    return ArmGeom(q_min=lo, q_max=hi), cp.record(), ARM_CHAIN
 
 
 def posture_numbers(arm: Arm, cp: ChainParams | None, q_star: np.ndarray):  # noqa: ANN201
@@ -242,7 +330,7 @@ def posture_numbers(arm: Arm, cp: ChainParams | None, q_star: np.ndarray):  # no
     if cp is None:
         J11 = zebra.jacobian_wrist(q, arm.params.L1, arm.params.L2)[0]
     else:
-        J_p, J_e = np.zeros((6, cp.n)), np.zeros((6, cp.n))
+        J_p, J_e = np.zeros((6, 6)), np.zeros((6, 6))  # as the Kinematics record's
         chain.chain_jacobian(q, *cp.kernel_args(), J_p, J_e)
         J11 = chain.wrist_blocks(J_p)[0]
     T = arm.fk(q)
@@ -252,8 +340,8 @@ def posture_numbers(arm: Arm, cp: ChainParams | None, q_star: np.ndarray):  # no
 def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
     """The kernel parameters of scenario ``s`` on ``arm`` mounted by ``mounting``.
 
-    arm: the Zebra-Zero (closed form) or a 6-joint :class:`uvms.arms.UrdfArm` (the serial
-    chain). Raises ValueError naming ``q0_deg`` when q0 does not fit the arm (as
+    arm: the Zebra-Zero (closed form) or a :class:`uvms.arms.UrdfArm` of three to six joints
+    (the serial chain). Raises ValueError naming ``q0_deg`` when q0 does not fit the arm (as
     :func:`run_start`), naming the scenario key a URDF chain does not fit.
     """
     dt = s.plant_dt_s
@@ -282,7 +370,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
         sensor_limit=floats(sensor.saturation),
         sensor_a=math.exp(-1.0 / (sensor.sample_rate_hz * T)) if T > 0.0 else 0.0,
         nomad_exp=math.exp(-dt / s.nomad.tau_s), nomad_expm1=math.expm1(-dt / s.nomad.tau_s),
-        x0=floats(T_we0[:3, 3]), R0=floats(T_we0[:3, :3]),
+        x0=floats(task_start(s, T_we0)), R0=floats(T_we0[:3, :3]),
         circle_point=point if isinstance(surface, Cylinder) else _Z3,
         circle_axis=normal if isinstance(surface, Cylinder) else _Z3,
         circle_angle=(1.0 if t.direction == "ccw" else -1.0) * 2 * math.pi * t.turns,
@@ -290,6 +378,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
         w_star=w_star, R_be_star=R_be_star, x_e_b_star=x_e_b_star,
         align_a=math.exp(-s.vehicle.period_s / s.vehicle.alignment_filter_s),
         bounds=state_bounds(s.stability), arm_kind=arm_kind, qdd_max=qdd_max_of(s.arm, arm.n),
+        z0=s.vehicle0_z,
     )  # fmt: skip
     p = records.compose(
         {
@@ -297,6 +386,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
             "sensor": s.sensor, "task": s.task, "surface": s.surface, "stability": s.stability,
             "geom": P, "mount": mounting, "d": derived, "chain": chain_record,
             "inject": fault_table(s.faults), "tool": s.tool,
+            **platform_records(s.rov, s.thrusters, s.vehicle),
         }
     )  # fmt: skip
     pushes = records.array_of(s.pushes, PushSpec())

@@ -27,7 +27,7 @@ from uvms.arms.select import arm_of_scenario
 from uvms.arms.urdf import UrdfArm
 from uvms.arms.zebra_zero import ZebraZero
 from uvms.faults import Fault, message
-from uvms.frames import Mounting, zenom_mounting
+from uvms.frames import Mounting
 from uvms.kernels import loop
 from uvms.kernels.jit import jit_disabled
 from uvms.scenarios.schema import Scenario
@@ -36,6 +36,7 @@ from uvms.sim.params import (
     build_params,
     build_plant,
     build_surface,
+    mounting_of,
     preferred_posture,
     run_start,
     sensor_params,
@@ -71,8 +72,8 @@ def unsupported_option(s: Scenario, arm: Arm | None, mounting: Mounting | None) 
             f"arm: {type(arm).__name__} (the kernels have the Zebra-Zero in closed form and "
             "serial arms from URDF, uvms.arms.UrdfArm)"
         )
-    if isinstance(arm, UrdfArm) and arm.n != 6:
-        return f"arm: a UrdfArm of {arm.n} joints (the loop runs 6-joint arms)"
+    if isinstance(arm, UrdfArm) and not 3 <= arm.n <= 6:
+        return f"arm: a UrdfArm of {arm.n} joints (the loop runs arms of 3 to 6 joints)"
     if mounting is not None and type(mounting) is not Mounting:
         return f"mounting: {type(mounting).__name__} (expected a uvms.frames.Mounting)"
     return None
@@ -131,7 +132,7 @@ def simulate(
     if arm is None:
         arm = arm_of_scenario(scenario)
         resolve_engine(engine, scenario, arm, mounting)
-    mounting = zenom_mounting() if mounting is None else mounting
+    mounting = mounting_of(scenario) if mounting is None else mounting
     if engine == "python":
         with jit_disabled(), np.errstate(all="ignore"):
             return _run(scenario, progress, arm, mounting)
