@@ -121,13 +121,15 @@ def _stopped(name: str, result: Any) -> bool:
 
 def _list(args: argparse.Namespace) -> int:
     """Every built-in, one a line: name, what it is, description. The thesis's five (their
-    section), the contact coordination's (``contact``, docs/contact.md), then the suites of
+    section), the contact coordination's (``contact``, docs/contact.md), the BlueROV2 Heavy
+    + Reach Alpha 5's (``bluerov``), then the suites of
     ``uvms reproduce --suite NAME`` (``--suite``)."""
-    from uvms.scenarios.load import CONTACT_BUILTINS
+    from uvms.scenarios.load import BLUEROV_BUILTINS, CONTACT_BUILTINS
     from uvms.suites import suite_summaries
 
     rows = [(n, BUILTIN_SECTIONS[n], load_scenario_arg(n, ()).description) for n in builtin_names()]
     rows += [(n, "contact", load_scenario_arg(n, ()).description) for n in CONTACT_BUILTINS]
+    rows += [(n, "bluerov", load_scenario_arg(n, ()).description) for n in BLUEROV_BUILTINS]
     rows += [
         (n, "--suite", f"uvms reproduce --suite {n}: {text}")
         for n, text in suite_summaries().items()

@@ -102,6 +102,6 @@ def controller_params(
             "sensor": SensorSpec(), "task": TaskSpec(), "surface": SurfaceSpec(),
             "stability": StabilitySpec(), "geom": geom, "mount": mounting, "d": derived,
             "chain": chain, "inject": FaultTable(), "tool": ToolSpec() if tool is None else tool,
-            **platform_records(RovSpec(), ThrusterSpec(), v),
+            **platform_records(RovSpec(), ThrusterSpec()),
         }
     )  # fmt: skip

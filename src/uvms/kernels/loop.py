@@ -54,7 +54,7 @@ from uvms.kernels.jit import kernel
 from uvms.kernels.kinematics import Kinematics, arm_jacobians, mat9, vec3
 from uvms.kernels.orientation import rot_to_rpy
 from uvms.kernels.plant import ACT_NOMAD, ACT_THRUSTERS, PlantState, measure, plant_step, set_planar_pose
-from uvms.kernels.tasks import force_reference, task_reference, timing
+from uvms.kernels.tasks import force_reference, task_reference
 from uvms.kernels.tool import contact_wrench, tare
 from uvms.kernels.vehicle import (
     VehicleState,
@@ -67,7 +67,7 @@ from uvms.signals import index_of
 
 __all__ = [
     "RunState", "SimState", "init_sim_state", "start", "start_controllers", "log_row",
-    "diverged", "approach_point", "controller_tick", "control_tick", "check_step", "run_ticks",
+    "diverged", "controller_tick", "control_tick", "check_step", "run_ticks",
 ]
 
 _DIVERGED = int(Fault.DIVERGED)
@@ -350,20 +350,6 @@ def diverged(st, bounds):
 
 
 @kernel
-def approach_point(p, ref_x, t):
-    """The tool point the vehicle's reference (4.48) is computed from at t (s): ref_x (w, m),
-    less ``vehicle.approach_m`` (1 - s(t)) along the tool's axis at the start, s the quintic
-    over ``vehicle.approach_s`` (ref_x itself without an approach)."""
-    a = p.vehicle.approach_m
-    if a <= 0.0:
-        return ref_x
-    s, _ = timing(p.approach, t)
-    k = a * (1.0 - s)
-    z = p.d.R0  # the tool's axis z_e at the start: the third column of R_we0
-    return (ref_x[0] - k * z[2], ref_x[1] - k * z[5], ref_x[2] - k * z[8])
-
-
-@kernel
 def controller_tick(st, p, t, arm_tick, veh_tick, log):
     """The controllers of one tick at time t (s) on the measured plant state st.plant (any
     plant's: the internal one's :func:`uvms.kernels.plant.measure`, or MuJoCo's): the task's
@@ -393,15 +379,11 @@ def controller_tick(st, p, t, arm_tick, veh_tick, log):
             x_v = contact_reference(vec3(cs.x_ref), vec3(kin.x_e_w), vec3(cs.est.n))
             vehicle_step(st.veh, p, kin, ps.x_w_meas, ps.R_wv_meas, w, x_v, mat9(cs.R_ref))
         else:
-            vehicle_step(st.veh, p, kin, ps.x_w_meas, ps.R_wv_meas, w,
-                         approach_point(p, ref_x, t), ref_R)  # fmt: skip
+            vehicle_step(st.veh, p, kin, ps.x_w_meas, ps.R_wv_meas, w, ref_x, ref_R)
         if p.rov.actuation == ACT_THRUSTERS:
             allocate_thrusters(st.veh, p, t)
     if arm_tick:
-        f_d, f_d_dot = 0.0, 0.0
-        if t >= p.task.force_start_s:
-            f_d, f_d_dot = force_reference(p.task.force_n, p.task.force_ramp_s,
-                                           t - p.task.force_start_s)  # fmt: skip
+        f_d, f_d_dot = force_reference(p.task.force_n, p.task.force_ramp_s, t)
         normal, has_normal = (0.0, 0.0, 0.0), False
         if coord:  # the surface estimated, never read from p.surface
             ref_x, ref_xd, ref_R, ref_omega, f_d, f_d_dot, normal, app, app_v, lost = (

@@ -2,9 +2,12 @@
 
 The five built-ins reproduce the thesis's experiments: ``line-contact`` (7.1.1),
 ``line-approach`` (7.1.2), ``circle`` (7.2), ``regulation`` (8.1.1), ``tracking`` (8.1.2).
+``hull-cleaning`` and ``pipe-inspection`` run the same loop on a BlueROV2 Heavy with a Reach
+Alpha 5 (:data:`BLUEROV_BUILTINS`).
 """
 
 from uvms.scenarios.load import (
+    BLUEROV_BUILTINS,
     BUILTIN_SECTIONS,
     apply_overrides,
     builtin_names,
@@ -29,12 +32,14 @@ from uvms.scenarios.schema import (
     StabilitySpec,
     SurfaceSpec,
     TaskSpec,
+    ThrusterSpec,
     TimingSpec,
     ToolSpec,
     VehicleSpec,
 )
 
 __all__ = [
+    "BLUEROV_BUILTINS",
     "BUILTIN_SECTIONS",
     "Q_STAR_DEG",
     "ArmSpec",
@@ -48,6 +53,7 @@ __all__ = [
     "StabilitySpec",
     "SurfaceSpec",
     "TaskSpec",
+    "ThrusterSpec",
     "TimingSpec",
     "ToolSpec",
     "VehicleSpec",

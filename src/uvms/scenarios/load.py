@@ -35,6 +35,7 @@ from uvms.scenarios.schema import Scenario
 __all__ = [
     "BUILTIN_SECTIONS",
     "CONTACT_BUILTINS",
+    "BLUEROV_BUILTINS",
     "builtin_names",
     "builtin_path",
     "scenario_from_dict",
@@ -61,6 +62,12 @@ BUILTIN_SECTIONS: Mapping[str, str] = types.MappingProxyType(
 # not in ``uvms list`` / ``uvms reproduce``; loaded by name like the others
 CONTACT_BUILTINS: tuple[str, ...] = ("unknown-plane", "unknown-offset", "unknown-cylinder")
 
+# built-ins of the BlueROV2 Heavy with the Reach Alpha 5 (6-DOF vehicle, thrusters, a 4-joint
+# arm): ordinary scenarios of the one schema, run by every command; their claims are the
+# suite ``uvms reproduce --suite bluerov``
+BLUEROV_BUILTINS: tuple[str, ...] = ("hull-cleaning", "pipe-inspection")
+_ALL_BUILTINS = (*BUILTIN_SECTIONS, *CONTACT_BUILTINS, *BLUEROV_BUILTINS)
+
 
 def builtin_names() -> tuple[str, ...]:
     """Names of the built-in scenarios, in the order of the thesis's chapters 7 and 8."""
@@ -69,11 +76,8 @@ def builtin_names() -> tuple[str, ...]:
 
 def builtin_path(name: str) -> Traversable:
     """The packaged file ``NAME.toml`` of a built-in scenario (``ValueError`` if unknown)."""
-    if name not in BUILTIN_SECTIONS and name not in CONTACT_BUILTINS:
-        raise ValueError(
-            f"{name!r}: not a built-in scenario (built-ins: "
-            f"{', '.join((*builtin_names(), *CONTACT_BUILTINS))})"
-        )
+    if name not in _ALL_BUILTINS:
+        raise ValueError(f"{name!r}: not a built-in scenario (built-ins: {', '.join(_ALL_BUILTINS)})")
     return resources.files("uvms.scenarios").joinpath(f"{name}.toml")
 
 
@@ -196,11 +200,10 @@ def scenario_from_dict(d: Mapping[str, Any], source: str = "<dict>") -> Scenario
 
 def _read(name_or_path: str | os.PathLike[str]) -> tuple[str, str, str, Path | None]:
     """(text, source for messages, default name, folder or None) of a built-in or a file."""
-    if isinstance(name_or_path, str) and (
-        name_or_path in BUILTIN_SECTIONS or name_or_path in CONTACT_BUILTINS
-    ):
-        text = builtin_path(name_or_path).read_text("utf-8")
-        return text, f"{name_or_path}.toml", name_or_path, None
+    if isinstance(name_or_path, str) and name_or_path in _ALL_BUILTINS:
+        src = builtin_path(name_or_path)
+        # a built-in's relative arm.urdf is the package's (uvms/data/...): from its folder
+        return src.read_text("utf-8"), f"{name_or_path}.toml", name_or_path, Path(str(src)).parent
     path = Path(name_or_path)
     try:
         if path.is_dir() and (path / "scenario.toml").is_file():  # the DIR of an earlier run
@@ -211,7 +214,7 @@ def _read(name_or_path: str | os.PathLike[str]) -> tuple[str, str, str, Path | N
     if not is_file:
         raise ValueError(
             f"{os.fspath(name_or_path)}: no such scenario file or built-in name "
-            f"(built-ins: {', '.join((*builtin_names(), *CONTACT_BUILTINS))}; uvms list)"
+            f"(built-ins: {', '.join(_ALL_BUILTINS)}; uvms list)"
         )
     try:
         # "utf-8-sig": a byte-order mark (some Windows editors write one) is not TOML; drop it

@@ -160,9 +160,6 @@ class TaskSpec:
     expected_normal: the surface's outward unit normal (w) the operator expects, used only by
     ``arm.coordination = "contact"`` to approach (it may be wrong; the controller estimates
     the real one); omitted, the approach goes along the tool's axis at the start.
-    start_m: where the path starts (w, m), the tool's rotation at the start kept; omitted, at
-    the tool's start point (the thesis). force_start_s: the force reference is 0 until this
-    time (s), then rises over force_ramp_s.
     """
 
     kind: str = _options("hold", "line", "circle")
@@ -173,14 +170,10 @@ class TaskSpec:
     force_n: float = 0.0
     force_ramp_s: float = 0.0
     expected_normal: tuple[float, float, float] | None = None
-    start_m: tuple[float, float, float] | None = None
-    force_start_s: float = 0.0
 
     def __post_init__(self) -> None:
         _check_option(self, "kind")
-        if self.start_m is not None:
-            _set(self, "start_m", _vec("start_m", self.start_m, 3))
-        _set(self, "force_start_s", _validate.non_negative("force_start_s", self.force_start_s))
+
         if self.expected_normal is not None:
             _vec("expected_normal", self.expected_normal, 3)
             _set(
@@ -442,9 +435,6 @@ class VehicleSpec:
     level (roll and pitch 0) at the heading of (4.49). ``restoring_feedforward``: add g(R_wv) of
     (3.1), cancelling weight and buoyancy. ``contact_feedforward``: subtract the measured
     contact wrench tau_E (4.51), so the vehicle holds its place against the press.
-    approach_m, approach_s: the tool point the vehicle's reference (4.48) is computed from
-    starts ``approach_m`` back from the task's along the tool's axis at the start and comes to
-    it along a quintic over ``approach_s`` (0: none, the thesis).
     """
 
     period_s: float = 0.14
@@ -461,18 +451,12 @@ class VehicleSpec:
     heave_roll_pitch_gains: Gains = field(default_factory=Gains)
     restoring_feedforward: bool = False
     contact_feedforward: bool = False
-    approach_m: float = 0.0
-    approach_s: float = 0.0
 
     def __post_init__(self) -> None:
         _set(self, "period_s", _validate.positive("period_s", self.period_s))
         for name in ("restoring_feedforward", "contact_feedforward"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name}: expected true or false, got {getattr(self, name)!r}")
-        for name in ("approach_m", "approach_s"):
-            _set(self, name, _validate.non_negative(name, getattr(self, name)))
-        if self.approach_m > 0.0 and self.approach_s == 0.0:
-            raise ValueError("approach_s: must be > 0 with approach_m > 0 (the approach's time)")
         tau_max = _vec("tau_max", self.tau_max, 3)
         if any(v < 0 for v in tau_max):
             raise ValueError(f"tau_max: each entry must be >= 0 (0: no bound), got {tau_max!r}")

@@ -44,8 +44,6 @@ from uvms.scenarios.schema import (
     Scenario,
     SurfaceSpec,
     ThrusterSpec,
-    TimingSpec,
-    VehicleSpec,
 )
 from uvms.spatial import rpy_to_rot
 from uvms.tasks import task_from_spec
@@ -93,16 +91,13 @@ def vehicle_model(rov: RovSpec) -> Rov6Params:
     )  # fmt: skip
 
 
-def platform_records(
-    rov: RovSpec, thrusters: ThrusterSpec, vehicle: VehicleSpec
-) -> dict[str, object]:
+def platform_records(rov: RovSpec, thrusters: ThrusterSpec) -> dict[str, object]:
     """The vehicle's part of the parameter record: ``rov_model`` (:func:`vehicle_model`),
     ``thr`` the thrusters of ``[thrusters]`` (present, and unused, on every platform: one
-    record layout), ``approach`` the quintic timing of ``vehicle.approach_s``."""
+    record layout)."""
     return {
         "rov_model": vehicle_model(rov).record,
         "thr": bluerov2_heavy_thrusters(time_constant_s=thrusters.time_constant_s).record,
-        "approach": TimingSpec(0.0, max(vehicle.approach_s, 1e-3), "quintic", 0.0),
     }
 
 
@@ -200,13 +195,8 @@ def run_start(s: Scenario, arm: Arm, mounting: Mounting) -> RunStart:
     T_we0 = pose_in_world(arm.fk(q0), eta0, mounting)
     T_we0[2, 3] += s.vehicle0_z
     axis = (None, None) if s.surface.kind != "cylinder" else (s.surface.point, s.surface.axis)
-    task = task_from_spec(s.task, task_start(s, T_we0), T_we0[:3, :3], *axis)
+    task = task_from_spec(s.task, T_we0[:3, 3], T_we0[:3, :3], *axis)
     return RunStart(q0, eta0, T_we0, task, preferred_posture(arm, s.vehicle.posture, q0))
-
-
-def task_start(s: Scenario, T_we0: np.ndarray) -> np.ndarray:
-    """(3,) m, w: where the task's path starts, ``task.start_m`` or the tool's start point."""
-    return T_we0[:3, 3].copy() if s.task.start_m is None else np.array(s.task.start_m)
 
 
 def build_plant(s: Scenario, arm: Arm, mounting: Mounting, surface: object = None):  # noqa: ANN201
@@ -370,7 +360,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
         sensor_limit=floats(sensor.saturation),
         sensor_a=math.exp(-1.0 / (sensor.sample_rate_hz * T)) if T > 0.0 else 0.0,
         nomad_exp=math.exp(-dt / s.nomad.tau_s), nomad_expm1=math.expm1(-dt / s.nomad.tau_s),
-        x0=floats(task_start(s, T_we0)), R0=floats(T_we0[:3, :3]),
+        x0=floats(T_we0[:3, 3]), R0=floats(T_we0[:3, :3]),
         circle_point=point if isinstance(surface, Cylinder) else _Z3,
         circle_axis=normal if isinstance(surface, Cylinder) else _Z3,
         circle_angle=(1.0 if t.direction == "ccw" else -1.0) * 2 * math.pi * t.turns,
@@ -386,7 +376,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
             "sensor": s.sensor, "task": s.task, "surface": s.surface, "stability": s.stability,
             "geom": P, "mount": mounting, "d": derived, "chain": chain_record,
             "inject": fault_table(s.faults), "tool": s.tool,
-            **platform_records(s.rov, s.thrusters, s.vehicle),
+            **platform_records(s.rov, s.thrusters),
         }
     )  # fmt: skip
     pushes = records.array_of(s.pushes, PushSpec())
