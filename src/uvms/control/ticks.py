@@ -21,7 +21,8 @@ Entry points (arrays float64; ``p``: the run's parameters, from
   ``out`` (20,) gets x_w (3, m), x_dot_w (3, m/s), R_we (9, row-major), omega_w (3, rad/s),
   f_d (N), f_d_dot (N/s), all in w (:func:`uvms.kernels.tasks.task_reference`,
   :func:`~uvms.kernels.tasks.force_reference`).
-- ``kinematics(kin, p, q, eta)``: the tick's poses and Jacobians at q (n,) rad, eta (3,)
+- ``kinematics(kin, p, q, eta)``: the tick's poses and Jacobians at q (n,) rad, eta (3,) the
+  planar vehicle's pose (x, y m, heading rad of D.1; the runtime runs the planar platform)
   (:func:`~uvms.kernels.kinematics.arm_pose`, :func:`~uvms.kernels.kinematics.arm_jacobians`).
 - ``arm_tick(st, p, kin, q, eta_dot, w, ref, normal_w, has_normal, out, R_wr)``:
   :func:`uvms.kernels.arm.arm_step_full` on the ArmState ``st`` (in place) at the kinematics
@@ -47,8 +48,8 @@ Entry points (arrays float64; ``p``: the run's parameters, from
   the reading w (6,) less the tool's weight and buoyancy and the tare, into out (6,).
   ``arm_tick`` applies the same before the law.
 - ``rov_emulation(p, kin, nu, tau, w, steps, n_mean, dt, nu_sum)``: the emulated ROV of the
-  vehicle node (fig. 3.5): ``steps`` RK4 steps of dt of (3.8) (:func:`uvms.kernels.rov.rk4_nu`)
-  under ``tau`` (3,) plus the reading w (6,) carried to the vehicle (4.51,
+  vehicle node (fig. 3.5): ``steps`` RK4 steps of dt of (3.8), the model (3.1) restricted to
+  the plane (:func:`uvms.kernels.rov6.rk4_nu6`), under ``tau`` (3,) (X, Y, N) plus the reading w (6,) carried to the vehicle (4.51,
   :func:`uvms.kernels.reaction.tau_e`, at the kinematics ``kin``); nu (3,) in place, the nu
   after each of the last ``n_mean`` steps added into nu_sum (3,).
 """
@@ -60,9 +61,9 @@ import numpy as np
 from uvms.kernels.arm import arm_step_full
 from uvms.kernels.health import arm_health
 from uvms.kernels.jit import kernel
-from uvms.kernels.kinematics import arm_jacobians, arm_pose, mat9, vec3
+from uvms.kernels.kinematics import R_wv, arm_jacobians, arm_pose, mat9, vec3
 from uvms.kernels.reaction import tau_e
-from uvms.kernels.rov import rk4_nu
+from uvms.kernels.rov6 import rk4_nu6
 from uvms.kernels.tasks import force_reference, task_reference
 from uvms.kernels.tool import contact_wrench, tare
 from uvms.kernels.vehicle import nav_check, vehicle_step
@@ -126,7 +127,7 @@ def kinematics(kin_a, p_a, q, eta):
     of p (the Zebra-Zero in closed form or a serial chain, by ``p.d.arm_kind``)."""
     p = p_a[0]
     kin = kin_a[0]
-    arm_pose(kin, p, q, eta)
+    arm_pose(kin, p, q, (eta[0], eta[1], 0.0), R_wv(eta[2]))  # a planar vehicle (D.1)
     arm_jacobians(kin, p, q)
 
 
@@ -136,7 +137,7 @@ def arm_tick(st_a, p_a, kin_a, q, eta_dot, w, ref, normal_w, has_normal, out, R_
     w_c = contact_wrench(st_a[0], p_a[0].tool, mat9(kin_a[0].R_wp),
                          (w[0], w[1], w[2], w[3], w[4], w[5]))  # less tool and tare  # fmt: skip
     e_x_r, e_f_z, ori, dls, limited, cond, scale, R_wr = arm_step_full(
-        st_a[0], p_a[0], kin_a[0], q, (eta_dot[0], eta_dot[1], eta_dot[2]),
+        st_a[0], p_a[0], kin_a[0], q, (eta_dot[0], eta_dot[1], 0.0), (0.0, 0.0, eta_dot[2]),
         w_c, (ref[0], ref[1], ref[2]),
         (ref[3], ref[4], ref[5]), mat9(ref[6:15]), (ref[15], ref[16], ref[17]), ref[18],
         ref[19], (normal_w[0], normal_w[1], normal_w[2]), has_normal,
@@ -159,8 +160,9 @@ def vehicle_tick(st_a, p_a, kin_a, eta, w, ref, nav_t=0.0, t=0.0):
     """:func:`uvms.kernels.vehicle.vehicle_step` on st_a[0] at the kinematics kin_a[0], after
     :func:`~uvms.kernels.vehicle.nav_check` of the navigation's time nav_t at t (s)."""
     nav_check(st_a[0], p_a[0], nav_t, t)
-    vehicle_step(st_a[0], p_a[0], kin_a[0], eta, (w[0], w[1], w[2], w[3], w[4], w[5]),
-                 (ref[0], ref[1], ref[2]), mat9(ref[6:15]))  # fmt: skip
+    vehicle_step(st_a[0], p_a[0], kin_a[0], (eta[0], eta[1], 0.0), R_wv(eta[2]),
+                 (w[0], w[1], w[2], w[3], w[4], w[5]), (ref[0], ref[1], ref[2]),
+                 mat9(ref[6:15]))  # fmt: skip
 
 
 @entry
@@ -170,15 +172,17 @@ def rov_emulation(p_a, kin_a, nu, tau, w, steps, n_mean, dt, nu_sum):
     p = p_a[0]
     kin = kin_a[0]
     f_v, m_v = tau_e(mat9(kin.R_vp), vec3(kin.x_p_v), (w[0], w[1], w[2], w[3], w[4], w[5]))
-    tau_all = (tau[0] + f_v[0], tau[1] + f_v[1], tau[2] + m_v[2])  # control + contact (4.51)
-    v = (nu[0], nu[1], nu[2])
+    # control + contact (4.51) on X, Y, N: (3.1) restricted to the plane (kernels/plant.py)
+    tau_all = (tau[0] + f_v[0], tau[1] + f_v[1], 0.0, 0.0, 0.0, tau[2] + m_v[2])
+    R = mat9(kin.R_wv)
+    v = (nu[0], nu[1], 0.0, 0.0, 0.0, nu[2])
     for i in range(steps):
-        v = rk4_nu(p.rov, v, tau_all, dt)
+        v = rk4_nu6(p.rov_model, v, tau_all, R, vec3(p.rov.current_w), dt)
         if i >= steps - n_mean:
             nu_sum[0] += v[0]
             nu_sum[1] += v[1]
-            nu_sum[2] += v[2]
-    nu[0], nu[1], nu[2] = v
+            nu_sum[2] += v[5]
+    nu[0], nu[1], nu[2] = v[0], v[1], v[5]
 
 
 @entry

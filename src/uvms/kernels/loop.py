@@ -53,7 +53,7 @@ from uvms.kernels.inject import measure_faults
 from uvms.kernels.jit import kernel
 from uvms.kernels.kinematics import Kinematics, arm_jacobians, mat9, vec3
 from uvms.kernels.orientation import rot_to_rpy
-from uvms.kernels.plant import ACT_NOMAD, ACT_THRUSTERS, PlantState, measure, plant_step, set_planar_pose
+from uvms.kernels.plant import ACT_THRUSTERS, PlantState, plant_start, plant_step
 from uvms.kernels.tasks import force_reference, task_reference
 from uvms.kernels.tool import contact_wrench, tare
 from uvms.kernels.vehicle import (
@@ -174,28 +174,12 @@ def _sim_state_template(n: int, hysteresis: bool) -> np.record:
 
 @kernel
 def start(st, p, pushes, noise):
-    """At rest at q0 and the start pose (level, heading eta0[2], height z0), the sensor
-    settled under the initial wrench (t = 0)."""
-    ps = st.plant
+    """The plant at rest at q0 and the start pose (:func:`uvms.kernels.plant.plant_start`),
+    the controllers started on it (t = 0)."""
     d = p.d
-    for j in range(ps.q.shape[0]):
-        ps.q[j] = d.q0[j]
-        ps.q_dot[j] = 0.0
+    plant_start(st.plant, st.kin, p, pushes, noise, d.q0, d.eta0, d.z0)
+    for j in range(st.arm.u.shape[0]):
         st.arm.u[j] = 0.0
-    for j in range(3):
-        ps.eta[j] = d.eta0[j]
-        ps.eta_dot[j] = 0.0
-    for j in range(6):
-        ps.nu[j] = 0.0
-    set_planar_pose(ps)
-    ps.x_w[2] = d.z0
-    for j in range(ps.thr_alive.shape[0]):
-        ps.thr_alive[j] = 1.0
-        ps.thr_f[j] = 0.0
-    ps.sensor.noise_i = 0.0
-    ps.sensor.m_last = -1.0
-    measure(ps, st.kin, p, pushes, noise, 0.0, True)
-    ps.joint_limited = 0.0
     start_controllers(st, p)
 
 

@@ -38,6 +38,8 @@ record array of PushSpec; noise: (m, 6) standard normals, one row per sensor sam
   kinematics' poses, contact, pushes, the wrench at the wrist (with the tool's weight and
   buoyancy, :mod:`uvms.kernels.tool`), the sensor (``first``: settle
   it at rest instead of sampling), tau_E.
+- ``plant_start(ps, kin, p, pushes, noise, q0, eta0, z0)``: at rest at q0 and the level
+  pose (eta0, z0), the sensor settled (t = 0).
 - ``plant_step(ps, kin, p, pushes, noise, u, tau, thr_u, t_next)``: one plant step of dt
   with the held joint command u (n,) rad/s, the vehicle's control tau (6,) (v) and thruster
   commands thr_u (8,) in [-1, 1]: joints, the vehicle by RK4 under its actuation plus tau_E,
@@ -71,7 +73,7 @@ from uvms.scenarios.schema import N_THRUSTERS, ArmSpec, RovSpec
 
 __all__ = [
     "PlantState", "init_plant_state", "joints_step", "measure", "joints_tick",
-    "set_planar_pose", "follow_and_measure", "plant_step", "plant_step_commanded",
+    "set_planar_pose", "plant_start", "follow_and_measure", "plant_step", "plant_step_commanded",
     "ACT_NOMAD", "ACT_WRENCH", "ACT_THRUSTERS",
 ]  # fmt: skip
 
@@ -204,6 +206,29 @@ def set_planar_pose(ps):
     put9(ps.R_wv, R_wv_of(e[2]))
     put3(ps.v_w, (ed[0], ed[1], 0.0))
     put3(ps.omega_w, (0.0, 0.0, ed[2]))
+
+
+@kernel
+def plant_start(ps, kin, p, pushes, noise, q0, eta0, z0):
+    """At rest at q0 (n,) rad and the level pose of eta0 (3,) (m, m, heading rad of D.1) at
+    height z0 (m), every thruster alive, the sensor settled under the initial wrench (t = 0)."""
+    for j in range(ps.q.shape[0]):
+        ps.q[j] = q0[j]
+        ps.q_dot[j] = 0.0
+    for j in range(3):
+        ps.eta[j] = eta0[j]
+        ps.eta_dot[j] = 0.0
+    for j in range(6):
+        ps.nu[j] = 0.0
+    set_planar_pose(ps)
+    ps.x_w[2] = z0
+    for j in range(ps.thr_alive.shape[0]):
+        ps.thr_alive[j] = 1.0
+        ps.thr_f[j] = 0.0
+    ps.sensor.noise_i = 0.0
+    ps.sensor.m_last = -1.0
+    measure(ps, kin, p, pushes, noise, 0.0, True)
+    ps.joint_limited = 0.0
 
 
 @kernel(inline=True)

@@ -117,9 +117,9 @@ def heading_reference(ref_R, R_be_star, R_vb, phi_prev, phi_set):
 
 @kernel
 def _finite(a):
-    """All entries of the array a finite."""
+    """All entries of a (an array or a tuple of floats) finite."""
     ok = True
-    for i in range(a.shape[0]):
+    for i in range(len(a)):
         ok &= math.isfinite(a[i])
     return ok
 

@@ -8,8 +8,9 @@ tau (3,) (v: N, N, N m) held over it:
 2. the hydrodynamics of the reduced model (3.8), (3.12)-(3.14) that MuJoCo does not have, as
    generalised forces on the planar joints (:func:`vehicle_forces`): the control tau, the
    damping and the added mass's Coriolis ``-(C_A(nu) + D(nu)) nu`` from
-   :func:`uvms.kernels.rov.nu_dot` on the added-mass part of the model (a record of
-   :class:`~uvms.scenarios.schema.RovSpec` with ``m`` the added mass), and the added mass's
+   the vehicle model's C(nu) nu and D(nu) nu (:mod:`uvms.kernels.rov6`) on the added-mass
+   part of the model (:func:`uvms.vehicles.model.vehicle_model` of the reduced model with ``m``
+   the added mass), and the added mass's
    inertia ``-M_A nu_dot`` with nu_dot the body acceleration of the last step (a lag of one
    step: stable while M_A is smaller than the rigid inertia, here at most 0.43 of it);
    carried to w by R_wv (D.1, :func:`uvms.kernels.kinematics.R_wv`);
@@ -42,13 +43,14 @@ from uvms.control.ticks import entry, one
 from uvms.frames import Mounting
 from uvms.kernels import records
 from uvms.kernels.contact import contact, push_force
-from uvms.kernels.kinematics import R_wv, arm_pose, put3, vec3
+from uvms.kernels.kinematics import R_wv, arm_pose, mat9, put3, vec3
 from uvms.kernels.linalg import mtv, mv
-from uvms.kernels.plant import sense
-from uvms.kernels.rov import nu_dot
+from uvms.kernels.plant import sense, set_planar_pose
+from uvms.kernels.rov6 import coriolis_times, damping_times
 from uvms.kernels.tool import tool_wrench
 from uvms.mujoco.model import CONTACT_SOLREF, GRAVITY, SERVO_DAMPING_RATIO, build_model
 from uvms.scenarios.schema import RovSpec, Scenario
+from uvms.vehicles.model import vehicle_model
 
 SETTLE_S = 0.3  # the tip's settling at the start (s)
 
@@ -63,18 +65,23 @@ def MEAS_SIZE(n: int) -> int:  # noqa: N802
 @entry
 def vehicle_forces(rov_a, eta, eta_dot, nu_prev, tau, dt, qfrc, nu_out):
     """The generalised forces (3,) on slide x, slide y (N, w) and the yaw hinge (N m) of the
-    control tau (3, v) and the reduced model's hydrodynamics (3.8) on its added-mass part
-    rov_a[0] (m = M_A); nu_prev (3,) the body velocity of the step before (v). nu_out (3,)
-    gets nu = R_wv^T eta_dot (v)."""
+    control tau (3, v: X, Y, N) and the vehicle model's hydrodynamics on its added-mass part
+    rov_a[0] (the record of (3.1) restricted to the plane, M = M_A:
+    :func:`uvms.vehicles.model.vehicle_model`): ``tau - C_A(nu) nu - D(nu) nu - M_A nu_dot``,
+    the products of :mod:`uvms.kernels.rov6`; nu_prev (3,) the body velocity (u, v, r) of the
+    step before (v). nu_out (3,) gets nu = R_wv^T eta_dot (v)."""
     rov = rov_a[0]
     R = R_wv(eta[2])  # (D.1)
     nu = mtv(R, (eta_dot[0], eta_dot[1], eta_dot[2]))
-    h = nu_dot(rov, nu, (0.0, 0.0, 0.0))  # -(C_A(nu) + D(nu)) nu / M_A (3.8), (3.13), (3.14)
+    nu6 = (nu[0], nu[1], 0.0, 0.0, 0.0, nu[2])
+    c = coriolis_times(rov, nu6)  # C_A(nu) nu (3.4a)
+    dmp = damping_times(rov, nu6)  # D(nu) nu (3.5)
     f = [0.0, 0.0, 0.0]
     for i in range(3):
-        m_a = rov.m[i]
+        k = 5 if i == 2 else i  # (u, v, r) in the 6-vector
+        m_a = rov.M[k, k]
         nd = (nu[i] - nu_prev[i]) / dt if dt > 0.0 else 0.0
-        f[i] = tau[i] + m_a * h[i] - m_a * nd  # tau - (C_A + D) nu - M_A nu_dot
+        f[i] = tau[i] - c[k] - dmp[k] - m_a * nd  # tau - (C_A + D) nu - M_A nu_dot
     f_w = mv(R, (f[0], f[1], 0.0))
     qfrc[0], qfrc[1], qfrc[2] = f_w[0], f_w[1], f[2]
     nu_out[0], nu_out[1], nu_out[2] = nu
@@ -148,11 +155,13 @@ def measure(st_a, p_a, pushes, noise, m, t, first):
         ps.x_rigid_w[j] = m[o + 6 + j]
         ps.x_tip_w[j] = m[o + 9 + j]
         ps.f_w[j] = m[o + 12 + j]
-    put3(ps.nu, mtv(R_wv(ps.eta[2]), vec3(ps.eta_dot)))  # nu = R_wv^T eta_dot (D.1)
+    nu = mtv(R_wv(ps.eta[2]), vec3(ps.eta_dot))  # nu = R_wv^T eta_dot (D.1): (u, v, r)
+    ps.nu[0], ps.nu[1], ps.nu[2], ps.nu[3], ps.nu[4], ps.nu[5] = nu[0], nu[1], 0.0, 0.0, 0.0, nu[2]
+    set_planar_pose(ps)
     ps.delta = m[o + 15]
     w = (m[o + 16], m[o + 17], m[o + 18], m[o + 19], m[o + 20], m[o + 21])
     ps.joint_limited = m[o + 22]
-    arm_pose(kin, p, ps.q, ps.eta)  # the controllers' kinematics at the measured q, eta
+    arm_pose(kin, p, ps.q, vec3(ps.x_w), mat9(ps.R_wv))  # the controllers' kinematics there
     put3(ps.push_w, push_force(pushes, t))
     sense(ps, kin, p, w, noise, t, first)  # the sensor and tau_E, as the internal plant's
 
@@ -216,8 +225,8 @@ class MujocoPlant:
         self.joint_time_constant = float(s.arm.joint_time_constant_s)
         self._act = np.array([m.actuator_actadr[i] for i in range(self.n)])
         self.dt = float(d.dt)
-        self.rov = one(records.record(RovSpec(
-            m=tuple(self.info.added), d_lin=s.rov.d_lin, d_quad=s.rov.d_quad)))  # fmt: skip
+        self.rov = one(vehicle_model(RovSpec(
+            m=tuple(self.info.added), d_lin=s.rov.d_lin, d_quad=s.rov.d_quad)).record)  # fmt: skip
         self._buoyancy = self._buoyancy_wrenches()
         self._ft_body = int(m.site_bodyid[site["ft"]])
         self._tool_com_p = np.array(s.tool.com_m, dtype=float)  # the tool's c (p, m)

@@ -76,7 +76,8 @@ def kernel_step(st_a, p_a, pushes, noise, t_next):
     """One step of the internal plant (:func:`uvms.kernels.plant.plant_step`) under the held
     outputs of st_a[0]'s controllers."""
     st = st_a[0]
-    plant_step(st.plant, st.kin, p_a[0], pushes, noise, st.arm.u, st.veh.tau, t_next)
+    plant_step(st.plant, st.kin, p_a[0], pushes, noise, st.arm.u, st.veh.tau, st.veh.thr_u,
+               t_next)  # fmt: skip
 
 
 def simulate_mujoco(

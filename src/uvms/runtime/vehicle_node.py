@@ -90,7 +90,7 @@ class VehicleNode(ControllerNode):
                                    "vehicle holds", k * st.dt, now)  # fmt: skip
             elif "NAV_INVALID" in self.faults.active:
                 self.faults.clear("NAV_INVALID", "navigation good again", k * st.dt, now)
-            self.tau, self.last_ctl_tick = np.array(v["tau"]), k
+            self.tau, self.last_ctl_tick = np.array(v["tau"])[[0, 1, 5]], k  # X, Y, N
             logged = (np.array(v["eta_ref"]), float(v["mu"]), float(v["moving"]))
         n = st.n_arm
         target = k + n

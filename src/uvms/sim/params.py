@@ -47,7 +47,7 @@ from uvms.scenarios.schema import (
 )
 from uvms.spatial import rpy_to_rot
 from uvms.tasks import task_from_spec
-from uvms.vehicles.rov6 import Rov6Params
+from uvms.vehicles.model import vehicle_model
 from uvms.vehicles.thrusters import bluerov2_heavy_thrusters
 
 __all__ = [
@@ -65,31 +65,9 @@ __all__ = [
     "build_plant",
     "qdd_max_of",
     "ArmGeom",
-    "vehicle_model",
     "mounting_of",
     "platform_records",
 ]
-
-#: The published parameter sets of ``rov.parameters`` -> the names of
-#: :meth:`uvms.vehicles.rov6.Rov6Params.bluerov2_heavy`.
-_SOURCES = {"vonbenzon2022": "von_benzon2022", "wu2018": "wu2018"}
-
-
-def vehicle_model(rov: RovSpec) -> Rov6Params:
-    """The 6-DOF model (3.1) of the scenario's ``[rov]`` table: the BlueROV2 Heavy of
-    ``rov.parameters``, or the thesis's reduced model (3.12)-(3.14) as (3.1) restricted to the
-    plane: M = diag(m1, m2, 1, 1, 1, m3), D = diag(d_lin) likewise (the unit entries belong
-    to heave, roll and pitch, which carry no motion: the plant applies tau on X, Y, N only),
-    no restoring forces (W = B = 0)."""
-    if rov.model == "bluerov2_heavy":
-        return Rov6Params.bluerov2_heavy(source=_SOURCES[rov.parameters])
-    m, dl, dq = rov.m, rov.d_lin, rov.d_quad
-    return Rov6Params(
-        M=np.diag([m[0], m[1], 1.0, 1.0, 1.0, m[2]]),
-        D_lin=np.diag([dl[0], dl[1], 1.0, 1.0, 1.0, dl[2]]),
-        d_quad=np.array([dq[0], dq[1], 0.0, 0.0, 0.0, dq[2]]), W=0.0, B=0.0,
-    )  # fmt: skip
-
 
 def platform_records(rov: RovSpec, thrusters: ThrusterSpec) -> dict[str, object]:
     """The vehicle's part of the parameter record: ``rov_model`` (:func:`vehicle_model`),

@@ -29,7 +29,8 @@ from uvms.control.ticks import entry, one
 from uvms.kernels import kinematics as kin_kernels
 from uvms.kernels import records
 from uvms.kernels.inject import measure_faults
-from uvms.kernels.plant import init_plant_state, measure, plant_step, plant_step_commanded
+from uvms.kernels.plant import init_plant_state, plant_start, plant_step, plant_step_commanded
+from uvms.scenarios.schema import N_THRUSTERS
 
 __all__ = [
     "PlantState", "Plant", "plant_init", "plant_tick", "plant_tick_commanded",
@@ -39,26 +40,18 @@ __all__ = [
 
 @entry
 def plant_init(ps_a, kin_a, p_a, pushes, noise, q0, eta0):
-    """At rest at q0 (n,) rad and eta0 (3,) (m, m, rad), the sensor settled at t = 0."""
+    """At rest at q0 (n,) rad and eta0 (3,) (m, m, rad) at the scenario's start height, the
+    sensor settled at t = 0 (:func:`uvms.kernels.plant.plant_start`)."""
     ps, p = ps_a[0], p_a[0]
-    for j in range(ps.q.shape[0]):
-        ps.q[j] = q0[j]
-        ps.q_dot[j] = 0.0
-    for j in range(3):
-        ps.eta[j] = eta0[j]
-        ps.eta_dot[j] = 0.0
-        ps.nu[j] = 0.0
-    ps.sensor.noise_i = 0.0
-    ps.sensor.m_last = -1.0
-    measure(ps, kin_a[0], p, pushes, noise, 0.0, True)
+    plant_start(ps, kin_a[0], p, pushes, noise, q0, eta0, p.d.z0)
     measure_faults(ps, p.inject, 0.0)
-    ps.joint_limited = 0.0
 
 
 @entry
-def plant_tick(ps_a, kin_a, p_a, pushes, noise, u, tau, t_next):
-    """:func:`uvms.kernels.plant.plant_step` with joint rates u (n,) and ROV control tau (3,)."""
-    plant_step(ps_a[0], kin_a[0], p_a[0], pushes, noise, u, (tau[0], tau[1], tau[2]), t_next)
+def plant_tick(ps_a, kin_a, p_a, pushes, noise, u, tau, thr_u, t_next):
+    """:func:`uvms.kernels.plant.plant_step` with joint rates u (n,), the vehicle's control
+    tau (6,) (v) and thruster commands thr_u (8,)."""
+    plant_step(ps_a[0], kin_a[0], p_a[0], pushes, noise, u, tau, thr_u, t_next)
     measure_faults(ps_a[0], p_a[0].inject, t_next)
 
 
@@ -76,18 +69,25 @@ def plant_measurements(ps_a, p_a, t):
     measure_faults(ps_a[0], p_a[0].inject, t)
 
 
+def _planar(x_w: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """(x, y, heading of D.1) (3,) of a pose x_w (3,), R_wv (9,) row-major."""
+    return np.array([x_w[0], x_w[1], np.arctan2(R[4], R[1])])
+
+
 class PlantState:
     """The plant's state: ``ps`` the :class:`uvms.kernels.plant.PlantState` record and
     ``kin`` the kinematics at its pose (structured arrays of one element). Read by name
     (SI units, world frame unless named): q, q_dot (n,) rad, rad/s; eta, eta_dot (3,) the
-    Nomad's pose and world velocity; nu (3,) the ROV's body velocity (v); reading_wrench (6,)
+    planar pose (the Nomad's) and world velocity; x_w (3,), R_wv (3, 3) the vehicle's pose; nu (6,)
+    its body velocity [u, v, w; p, q, r] (v); reading_wrench (6,)
     the sensor's reading [f; m] (wrist frame p), reading_saturated (6,) bool; tau_E6 (6,) the
     reading carried to v (4.51), tau_E (3,) its planar part (f_x, f_y, m_z); x_rigid_w,
     x_tip_w (3,) the rigid tool point and the deformed tip; delta the penetration (m);
     push_w (3,) the push on the tool (N); joint_limited: a joint hit a limit this step.
     What the controllers read, with the scenario's injected faults: meas_wrench (6,),
-    meas_saturated (6,) bool, sample_count, sample_t (s), meas_q (n,), meas_eta,
-    meas_eta_dot (3,), nav_t (s); without faults they are the clean values.
+    meas_saturated (6,) bool, sample_count, sample_t (s), meas_q (n,), meas_eta (3,) the planar
+    pose (x, y, the heading of D.1 in (-pi, pi]), meas_eta_dot (3,) (x_dot, y_dot, yaw rate),
+    nav_t (s); without faults they are the clean values.
     """
 
     __slots__ = ("ps", "kin")
@@ -121,8 +121,12 @@ class PlantState:
     sample_count = property(lambda self: int(self.ps[0]["count_meas"]))
     sample_t = property(lambda self: float(self.ps[0]["t_sample_meas"]))
     meas_q = property(lambda self: self._f("q_meas"))
-    meas_eta = property(lambda self: self._f("eta_meas"))
-    meas_eta_dot = property(lambda self: self._f("eta_dot_meas"))
+    x_w = property(lambda self: self._f("x_w"))
+    R_wv = property(lambda self: self._f("R_wv").reshape(3, 3))
+    meas_eta = property(lambda self: _planar(self.ps[0]["x_w_meas"], self.ps[0]["R_wv_meas"]))
+    meas_eta_dot = property(
+        lambda self: np.array([*self.ps[0]["v_w_meas"][:2], self.ps[0]["omega_w_meas"][2]])
+    )
     nav_t = property(lambda self: float(self.ps[0]["nav_t"]))
 
 
@@ -151,13 +155,22 @@ class Plant:
         plant_init(st.ps, st.kin, self.p, self.pushes, self.noise, q0, eta0)
         return st
 
-    def step(self, st: PlantState, u: np.ndarray, tau: np.ndarray, t_next: float) -> PlantState:
-        """The state after dt, at time ``t_next`` (s), with joint command u (n,) rad/s and ROV
-        control tau (3,) (N, N, N m, frame v); ``st`` is not changed."""
+    def step(
+        self, st: PlantState, u: np.ndarray, tau: np.ndarray, t_next: float,
+        thr_u: np.ndarray | None = None,
+    ) -> PlantState:  # fmt: skip
+        """The state after dt, at time ``t_next`` (s), with joint command u (n,) rad/s and the
+        vehicle's control tau (N, N m, frame v): (3,) (X, Y, N) of a planar vehicle or (6,)
+        [X, Y, Z; K, M, N]; thr_u (8,) the thrusters' commands in [-1, 1] (``rov.actuation =
+        "thrusters"``; default zero). ``st`` is not changed."""
+        tau = np.asarray(tau, dtype=float)
+        if tau.shape == (3,):
+            tau = np.array([tau[0], tau[1], 0.0, 0.0, 0.0, tau[2]])
+        thr = np.zeros(N_THRUSTERS) if thr_u is None else np.asarray(thr_u, dtype=float)
         new = st.copy()
         plant_tick(new.ps, new.kin, self.p, self.pushes, self.noise,
-                   np.ascontiguousarray(u, dtype=float), np.ascontiguousarray(tau, dtype=float),
-                   float(t_next))  # fmt: skip
+                   np.ascontiguousarray(u, dtype=float), np.ascontiguousarray(tau),
+                   np.ascontiguousarray(thr), float(t_next))  # fmt: skip
         return new
 
     def step_commanded(

@@ -160,6 +160,13 @@ def _other_plant(plant, scenario, progress, arm, mounting) -> Result:  # noqa: A
         raise ValueError(f"plant: expected one of {', '.join(PLANTS)}, got {plant!r}")
     import importlib.util
 
+    if scenario.rov.actuation != "nomad":
+        raise ValueError(
+            f"plant: the MuJoCo plant models the thesis's Nomad (rov.actuation = \"nomad\"); "
+            f"this scenario's vehicle is the 6-DOF {scenario.rov.model} actuated by "
+            f"{scenario.rov.actuation!r}, which has no MuJoCo model yet (use plant = "
+            '"internal")'
+        )
     if importlib.util.find_spec("mujoco") is None:
         raise ValueError("plant: mujoco needs the mujoco package (pip install 'uvms[mujoco]')")
     from uvms.mujoco.run import simulate_mujoco
