@@ -16,16 +16,21 @@ import argparse
 import json
 import os
 import sys
-from typing import Any, TextIO
 
 import numpy as np
 
 from uvms import __version__
 from uvms.outputs import OutputDir, out_dir_arg, write_extras, write_scenario
+from uvms.runs import (
+    Progress,
+    plant_arg,
+    reproduce_cases,
+    simulate_cli,
+    stopped_early,
+)
 from uvms.scenarios import (
     BUILTIN_SECTIONS,
     Q_STAR_DEG,
-    Scenario,
     builtin_names,
 )
 from uvms.usage import UsageError, load_scenario_arg, one_line
@@ -36,87 +41,11 @@ __all__ = ["Progress", "UsageError", "build_parser", "main"]
 _MCAP_HELP = "also write run.mcap and robot.urdf (Foxglove, PlotJuggler; docs/tutorials/mcap.md)"
 
 
-class Progress:
-    """The ``progress`` callback of :func:`uvms.sim.simulate`: one line on ``stream``.
-
-    On a terminal the line is rewritten in place (``\\r``) at each new percent; otherwise a
-    line is printed at each 10 %. ``fraction`` is the part of the run done, 0..1.
-    """
-
-    def __init__(self, name: str, duration_s: float, stream: TextIO) -> None:
-        self.name, self.duration_s, self.stream = name, duration_s, stream
-        self.tty = bool(getattr(stream, "isatty", lambda: False)())
-        self.shown = -1 if self.tty else 0  # a log gets 10 %, 20 %, ... 100 %
-
-    def __call__(self, fraction: float) -> None:
-        pct = int(100 * min(max(float(fraction), 0.0), 1.0))
-        step = pct if self.tty else pct // 10 * 10
-        if step <= self.shown:
-            return
-        self.shown = step
-        t = fraction * self.duration_s
-        line = f"{self.name}  {step:3d}%  {t:.1f}/{self.duration_s:.1f} s"
-        self.stream.write(f"\r{line}" if self.tty else line + "\n")
-        self.stream.flush()
-
-    def done(self) -> None:
-        if self.tty and self.shown >= 0:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
 PLANTS = ("internal", "mujoco")
 PLANT_HELP = (
     "internal (default): the project's plant; mujoco: the same controllers on MuJoCo "
     "(pip install 'uvms[mujoco]')"
 )
-
-
-def _plant_arg(args: argparse.Namespace) -> list[str]:
-    """The ``--plant`` of a command line that reproduces the run (none for the default)."""
-    return [] if args.plant == "internal" else [f"--plant {args.plant}"]
-
-
-def _simulate(
-    scenario: Scenario, source: str, engine: str = "auto", plant: str = "internal"
-) -> Any:
-    from uvms.kernels import kernels_cached
-    from uvms.sim import resolve_engine, simulate
-
-    if plant != "internal":
-        progress = Progress(scenario.name, scenario.duration_s, sys.stderr)
-        try:
-            return simulate(scenario, progress=progress, plant=plant)
-        except ValueError as exc:
-            raise UsageError(f"--plant: {exc}" if str(exc).startswith("plant:") else
-                             f"{source}: {exc}") from None
-        finally:
-            progress.done()
-
-    try:
-        engine = resolve_engine(engine, scenario)
-    except ValueError as exc:
-        raise UsageError(f"--engine: {exc}") from None
-    if engine == "compiled" and not kernels_cached():
-        print(
-            "uvms: compiling the simulation kernels (first run only, about 20 s) ...",
-            file=sys.stderr,
-            flush=True,
-        )
-    progress = Progress(scenario.name, scenario.duration_s, sys.stderr)
-    try:
-        return simulate(scenario, progress=progress, engine=engine)
-    except ValueError as exc:  # the simulator's own checks of the scenario (q0 in limits ...)
-        raise UsageError(f"{source}: {exc}") from None
-    finally:
-        progress.done()
-
-
-def _stopped(name: str, result: Any) -> bool:
-    if result.complete:
-        return False
-    print(f"uvms: {name} stopped early: {result.stop_reason}", file=sys.stderr)
-    return True
 
 
 def _list(args: argparse.Namespace) -> int:
@@ -143,11 +72,11 @@ def _list(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace) -> int:
     scenario = load_scenario_arg(args.scenario, args.set)
     how = " ".join(["uvms run", args.scenario] + [f"--set {a}" for a in args.set]
-                   + _plant_arg(args))  # fmt: skip
+                   + plant_arg(args))  # fmt: skip
     with OutputDir(args.out, args.force, how) as output:
         out = output.out
         written = [write_scenario(scenario, out / "scenario.toml", how)]
-        result = _simulate(scenario, args.scenario, args.engine, args.plant)
+        result = simulate_cli(scenario, args.scenario, args.engine, args.plant)
         written.insert(0, result.to_csv(out / "signals.csv"))
         from uvms.report.surfaces import write_contact_events
 
@@ -175,7 +104,7 @@ def _run(args: argparse.Namespace) -> int:
     print(f"{scenario.name}: {n_rows} rows x {n_cols} signals")
     for path in written:
         print(f"wrote {output.published(path)}")
-    stopped = _stopped(scenario.name, result)
+    stopped = stopped_early(scenario.name, result)
     for problem in problems:
         print(f"uvms: {problem}", file=sys.stderr)
     return 1 if stopped or problems else 0
@@ -199,38 +128,9 @@ def _reproduce(args: argparse.Namespace) -> int:
         ["uvms reproduce"]
         + [f"--only {n}" for n in args.only or ()]
         + [f"--set {a}" for a in args.set]
-        + _plant_arg(args)
+        + plant_arg(args)
     )
-    with OutputDir(args.out, args.force, how_all) as output:
-        out = output.out
-        results = {}
-        stopped = False
-        for name, scenario in scenarios.items():
-            run_dir = out / name
-            run_dir.mkdir(parents=True, exist_ok=True)
-            how = " ".join(["uvms reproduce --only", name] + [f"--set {a}" for a in args.set]
-                           + _plant_arg(args))  # fmt: skip
-            write_scenario(scenario, run_dir / "scenario.toml", how)
-            results[name] = _simulate(scenario, name, args.engine, args.plant)
-            csv_path = results[name].to_csv(run_dir / "signals.csv")
-            print(f"{name}: {len(results[name].data)} rows, wrote {output.published(csv_path)}")
-            stopped |= _stopped(name, results[name])
-            if args.mcap:
-                from uvms.export.cli import export_run
-
-                export_run(run_dir, results[name].stop_reason)
-        from uvms.report.reproduce import write_reproduction
-
-        summary = write_reproduction(results, out)
-        runs = {
-            n: {"complete": r.complete, "stop_reason": r.stop_reason} for n, r in results.items()
-        }
-        reasons = "; ".join(f"{n}: {r.stop_reason}" for n, r in results.items() if not r.complete)
-        output.finish(not stopped, reasons, runs)
-    print(f"{summary.n_pass} checks pass, {summary.n_fail} fail")
-    print(f"wrote {output.published(summary.md_path)}")
-    print(f"wrote {output.published(summary.html_path)}")
-    return 0 if summary.n_fail == 0 and not stopped else 1
+    return reproduce_cases(args, scenarios, how_all, "uvms reproduce")
 
 
 def _posture(args: argparse.Namespace) -> int:

@@ -12,9 +12,9 @@ import numpy as np
 
 from uvms import _validate
 from uvms.kernels import kinematics
-from uvms.spatial import make_transform
+from uvms.spatial import make_transform, rpy_to_rot
 
-__all__ = ["R_wv", "T_wv", "Mounting", "zenom_mounting", "pose_in_world"]
+__all__ = ["R_wv", "T_wv", "Mounting", "zenom_mounting", "mounting_of", "pose_in_world"]
 
 
 def R_wv(phi: float) -> np.ndarray:
@@ -67,6 +67,16 @@ class Mounting:
 def zenom_mounting() -> Mounting:
     """The Zebra-Zero's mounting on the Nomad, Eq. (D.2)."""
     return Mounting()
+
+
+def mounting_of(spec: object) -> Mounting:
+    """The arm's mounting of a scenario (or its ``[arm]`` table): ``arm.mount_xyz_m`` and
+    ``arm.mount_rpy_deg`` (R_vb = Rz Ry Rx of the angles, B.1), or the ZENOM's (D.2) when they
+    are omitted."""
+    arm = getattr(spec, "arm", spec)
+    if getattr(arm, "mount_xyz_m", None) is None:
+        return zenom_mounting()
+    return Mounting(rpy_to_rot(np.radians(arm.mount_rpy_deg)), np.array(arm.mount_xyz_m))
 
 
 def pose_in_world(T_bx: np.ndarray, eta: np.ndarray, mounting: Mounting) -> np.ndarray:

@@ -32,8 +32,8 @@ from uvms.scenarios.schema import (
     StabilitySpec,
     SurfaceSpec,
     TaskSpec,
-    ToolSpec,
     ThrusterSpec,
+    ToolSpec,
     VehicleSpec,
 )
 from uvms.sim.params import (

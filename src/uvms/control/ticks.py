@@ -49,9 +49,9 @@ Entry points (arrays float64; ``p``: the run's parameters, from
   ``arm_tick`` applies the same before the law.
 - ``rov_emulation(p, kin, nu, tau, w, steps, n_mean, dt, nu_sum)``: the emulated ROV of the
   vehicle node (fig. 3.5): ``steps`` RK4 steps of dt of (3.8), the model (3.1) restricted to
-  the plane (:func:`uvms.kernels.rov6.rk4_nu6`), under ``tau`` (3,) (X, Y, N) plus the reading w (6,) carried to the vehicle (4.51,
-  :func:`uvms.kernels.reaction.tau_e`, at the kinematics ``kin``); nu (3,) in place, the nu
-  after each of the last ``n_mean`` steps added into nu_sum (3,).
+  the plane (:func:`uvms.kernels.rov6.rk4_nu6`), under ``tau`` (3,) (X, Y, N) plus the reading w
+  (6,) carried to the vehicle (4.51, :func:`uvms.kernels.reaction.tau_e`, at the kinematics
+  ``kin``); nu (3,) in place, the nu after each of the last ``n_mean`` steps added into nu_sum (3,).
 """
 
 from __future__ import annotations

@@ -27,7 +27,7 @@ from uvms.export import messages as msg
 from uvms.export.mcap_log import TOPICS
 from uvms.export.msgdefs import msgdef
 from uvms.export.robot import robot_model
-from uvms.frames import zenom_mounting
+from uvms.frames import mounting_of
 
 __all__ = ["LiveView", "serve_live"]
 
@@ -93,7 +93,7 @@ class LiveView:
                  rate_hz: float = 25.0) -> None:  # fmt: skip
         self.out, self.scenario, self.host, self.port = Path(out), scenario, host, port
         self.period_s = 1.0 / rate_hz
-        self.model = robot_model(scenario.arm, zenom_mounting())
+        self.model = robot_model(scenario.arm, mounting_of(scenario))
         self.urdf = self.model.urdf()
         point = np.asarray(scenario.surface.point, dtype=float).reshape(1, 3)
         self.surface = msg.surface_entity(scenario.surface, point)

@@ -38,7 +38,7 @@ from uvms.atomic import atomic_path, write_text_atomic
 from uvms.export import messages as msg
 from uvms.export.msgdefs import msgdef
 from uvms.export.robot import RobotModel, robot_model
-from uvms.frames import zenom_mounting
+from uvms.frames import mounting_of
 from uvms.viz.scene import frame_rows
 
 __all__ = ["MCAP_NAME", "TOPICS", "URDF_NAME", "read_signals", "write_mcap"]
@@ -163,7 +163,7 @@ def write_mcap(
     names, data = read_signals(run_dir / "signals.csv")
     col = _Columns(names, data, run_dir / "signals.csv")
     if model is None:
-        model = robot_model(scenario.arm, zenom_mounting())
+        model = robot_model(scenario.arm, mounting_of(scenario))
     n_joints = len(model.joint_names)
     q = col(*(f"q{i + 1}" for i in range(n_joints)))
     u = col(*(f"u{i + 1}" for i in range(n_joints)))

@@ -438,12 +438,12 @@ def arm_step_full(
     """One arm tick: (e_x_r, e_f_z, ori_err, dls, limited, cond, speed_scale, R_wr).
 
     q (n,) rad, v_w, omega_w (3,) the vehicle's measured velocity in w (of its origin, m/s;
-    angular, rad/s), w the sensor reading (6-tuple, frame p), the task reference (ref_x w m, ref_xd w m/s, ref_R 9-tuple R_we^d, ref_omega w
-    rad/s) and the force reference (f_d N, f_d_dot N/s); normal_w the surface's outward normal
-    near the tool (w) when has_normal (for ``arm.frame = "surface"``). R_wr: the control
-    frame used (9-tuple). Faults (latched, u = 0): the sensor gate, a force above
-    force_limit_n, a non-finite task velocity or command, an exactly singular Jacobian,
-    cond >= cond_stop.
+    angular, rad/s), w the sensor reading (6-tuple, frame p), the task reference (ref_x w m, ref_xd
+    w m/s, ref_R 9-tuple R_we^d, ref_omega w rad/s) and the force reference (f_d N, f_d_dot N/s);
+    normal_w the surface's outward normal near the tool (w) when has_normal (for ``arm.frame =
+    "surface"``). R_wr: the control frame used (9-tuple). Faults (latched, u = 0): the sensor gate,
+    a force above force_limit_n, a non-finite task velocity or command, an exactly singular
+    Jacobian, cond >= cond_stop.
     """
     arm = p.arm
     for j in range(q.shape[0]):  # a joint reading that is not finite: stop, do not solve

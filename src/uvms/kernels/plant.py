@@ -59,7 +59,8 @@ from uvms.kernels import records
 from uvms.kernels.contact import contact, push_force, wrench_wrist
 from uvms.kernels.inject import thrusters_alive
 from uvms.kernels.jit import kernel
-from uvms.kernels.kinematics import R_wv as R_wv_of, arm_pose, mat9, put3, put9, vec3
+from uvms.kernels.kinematics import R_wv as R_wv_of
+from uvms.kernels.kinematics import arm_pose, mat9, put3, put9, vec3
 from uvms.kernels.linalg import add, mv
 from uvms.kernels.nomad import nomad_step
 from uvms.kernels.orientation import wrap_angle

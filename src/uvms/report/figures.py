@@ -12,6 +12,7 @@ degrees. Signals are those of :data:`uvms.sim.result.SIGNALS`.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -23,9 +24,8 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Rectangle
 
-from uvms.arms import zebra_zero
 from uvms.atomic import atomic_path
-from uvms.frames import R_wv, pose_in_world, zenom_mounting
+from uvms.frames import R_wv, mounting_of, pose_in_world
 from uvms.report.posture import NOMAD_RADIUS_M
 from uvms.scenarios.schema import SurfaceSpec
 from uvms.sim.result import Result
@@ -103,7 +103,7 @@ _CONTENT = MappingProxyType(
         "position_error": "Tool position error",
         "vehicle": "Vehicle position",
         "vehicle_force": "Force transferred to the vehicle",
-        "plane": "ZENOM in the x-y plane",
+        "plane": "The vehicle and the tool in the x-y plane",
         "joints": "Arm joints",
     }
 )
@@ -240,10 +240,19 @@ def _robot_at(r: Result, i: int) -> tuple[np.ndarray, np.ndarray]:
     world by ``T_wb = T_wv(eta) T_vb`` (Eq. 2.14, D.1, D.2).
     """
     eta = np.array([r["veh_x"][i], r["veh_y"][i], r["veh_yaw"][i]])
-    q = np.array([r[f"q{k}"][i] for k in range(1, 7)])
-    T_wb = pose_in_world(np.eye(4), eta, zenom_mounting())
-    pts = zebra_zero().link_origins(q) @ T_wb[:3, :3].T + T_wb[:3, 3]
+    arm = _arm_of(r.scenario)
+    q = np.array([r[f"q{k}"][i] for k in range(1, arm.n + 1)])
+    T_wb = pose_in_world(np.eye(4), eta, mounting_of(r.scenario))  # the planar pose, drawn
+    pts = arm.link_origins(q) @ T_wb[:3, :3].T + T_wb[:3, 3]
     return eta, pts
+
+
+@functools.lru_cache(maxsize=8)
+def _arm_of(s: object) -> object:
+    """The scenario's arm (:func:`uvms.arms.select.arm_of_scenario`), read once."""
+    from uvms.arms.select import arm_of_scenario
+
+    return arm_of_scenario(s)
 
 
 def _draw_robot(ax: Axes, r: Result, i: int, k: int, view: str) -> None:

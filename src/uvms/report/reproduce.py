@@ -77,8 +77,10 @@ class _Content:
     cases: tuple[str, ...]
     evaluated: tuple[tuple[Claim, Measured], ...]
     figures: Mapping[str, tuple[_Fig, ...]]
-    posture: _Posture
+    posture: _Posture | None  # fig. 6.5 (the thesis's suite), None for another suite
     replays: Mapping[str, str] = field(default_factory=dict)  # case -> replay.html, relative
+    title: str = ""
+    intro: str = ""
 
 
 # --- files ------------------------------------------------------------------------------------
@@ -188,9 +190,14 @@ def _sensor_text(s: Scenario) -> str:
 
 
 def _vehicle_text(s: Scenario) -> str:
-    v = s.vehicle
+    v, r = s.vehicle, s.rov
+    if r.actuation == "nomad":
+        plant = f"Nomad tau {s.nomad.tau_s:g} s"
+    else:
+        model = "reduced model" if r.model == "reduced" else f"{r.model} ({r.parameters})"
+        plant = f"{model}, {r.actuation}; current {_vec(r.current_w, 'm/s')}"
     return (
-        f"Nomad tau {s.nomad.tau_s:g} s; posture {v.posture}; alignment "
+        f"{plant}; posture {v.posture}; alignment "
         f"{'on' if v.alignment else 'off'}; hysteresis {'on' if v.hysteresis else 'off'}"
     )
 
@@ -301,7 +308,7 @@ def _plant_text(c: _Content) -> str:
 
 def _markdown(c: _Content) -> str:
     n_pass, n_fail, n_not = _totals(c.evaluated)
-    out = [f"# Reproduction of the thesis's experiments (uvms {__version__})", "", _INTRO, ""]
+    out = [f"# {c.title} (uvms {__version__})", "", c.intro, ""]
     out += [f"**{_plant_text(c)}**", ""]
     out += [f"**{n_pass} PASS, {n_fail} FAIL, {n_not} NOT RUN** of {len(c.evaluated)} claims.", ""]
     out += ["## Scenarios", ""] + _md_table(_SCENARIO_HEAD, _scenario_rows(c))
@@ -314,8 +321,9 @@ def _markdown(c: _Content) -> str:
         if case in c.replays:
             out += [f"[3-D replay of {case}]({quote(c.replays[case])})", ""]
         out += [f"![{_md_cell(f.title)}]({quote(f.rel)})" for f in c.figures.get(case, ())] + [""]
-    out += ["## Preferred posture", "", _posture_text(c.posture), ""]
-    out += [f"![{c.posture.fig.title}]({quote(c.posture.fig.rel)})", ""]
+    if c.posture is not None:
+        out += ["## Preferred posture", "", _posture_text(c.posture), ""]
+        out += [f"![{c.posture.fig.title}]({quote(c.posture.fig.rel)})", ""]
     return "\n".join(out)
 
 
@@ -371,10 +379,10 @@ def _html_figure(f: _Fig) -> str:
 
 def _html(c: _Content) -> str:
     n_pass, n_fail, n_not = _totals(c.evaluated)
-    title = f"Reproduction of the thesis's experiments (uvms {__version__})"
+    title = f"{c.title} (uvms {__version__})"
     out = ["<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">']
     out += [f"<title>{_esc(title)}</title>", f"<style>{_CSS}</style>", "</head>", "<body>"]
-    out += [f"<h1>{_esc(title)}</h1>", f"<p>{_esc(_INTRO)}</p>"]
+    out += [f"<h1>{_esc(title)}</h1>", f"<p>{_esc(c.intro)}</p>"]
     out += [f'<p class="plant"><b>{_esc(_plant_text(c))}</b></p>']
     out += [
         f'<p class="totals">{n_pass} PASS, {n_fail} FAIL, {n_not} NOT RUN '
@@ -393,36 +401,47 @@ def _html(c: _Content) -> str:
                 f"3-D replay of {_esc(case)}</a> (opens offline in the browser)</p>"
             )
         out += [_html_figure(f) for f in c.figures.get(case, ())]
-    out += ["<h2>Preferred posture</h2>", f"<p>{_esc(_posture_text(c.posture))}</p>"]
-    out += [_html_figure(c.posture.fig), "</body>", "</html>", ""]
+    if c.posture is not None:
+        out += ["<h2>Preferred posture</h2>", f"<p>{_esc(_posture_text(c.posture))}</p>"]
+        out += [_html_figure(c.posture.fig)]
+    out += ["</body>", "</html>", ""]
     return "\n".join(out)
 
 
 # --- entry point ------------------------------------------------------------------------------
 
 
+THESIS_TITLE = "Reproduction of the thesis's experiments"
+
+
 def write_reproduction(
-    results: Mapping[str, Result], out_dir: str | os.PathLike[str]
+    results: Mapping[str, Result],
+    out_dir: str | os.PathLike[str],
+    claims: Sequence[Claim] | None = None,
+    title: str = THESIS_TITLE,
+    intro: str = _INTRO,
 ) -> ReproductionSummary:
     """Write the reproduction report of ``results`` (case name -> Result) into ``out_dir``.
 
     Writes ``figures/fig_7_1.png`` ... for each built-in case run (other cases: the generic
-    figure set under ``figures/<name>/``), ``figures/fig_6_5.png``, ``<name>/replay.html``
-    (linked from each case's section), ``report.md`` and ``report.html``. Claims of cases not in
-    ``results`` are listed as NOT RUN.
+    figure set under ``figures/<name>/``), ``<name>/replay.html`` (linked from each case's
+    section), ``report.md`` and ``report.html``. claims: default the thesis's
+    (:func:`uvms.report.claims.thesis_claims`, with fig. 6.5, ``figures/fig_6_5.png``);
+    another suite's (e.g. :func:`uvms.report.platform_claims.platform_claims`) with its
+    ``title`` and ``intro``. Claims of cases not in ``results`` are listed as NOT RUN.
     """
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
-    evaluated = tuple(evaluate_claims(results))
+    evaluated = tuple(evaluate_claims(results, claims))
     figures = {name: _write_figures(name, r, out) for name, r in results.items()}
     replays = {name: rel for name, r in results.items() if (rel := _write_replay(name, r, out))}
+    posture = _write_posture(out) if claims is None else None
     content = _Content(
-        results, _cases(results, evaluated), evaluated, figures, _write_posture(out), replays
+        results, _cases(results, evaluated), evaluated, figures, posture, replays, title, intro
     )
     md_path = _write_text(out / "report.md", _markdown(content))
     html_path = _write_text(out / "report.html", _html(content))
     n_pass, n_fail, n_not = _totals(evaluated)
-    paths = [out / f.rel for figs in figures.values() for f in figs] + [
-        out / content.posture.fig.rel
-    ]
+    paths = [out / f.rel for figs in figures.values() for f in figs]
+    paths += [out / posture.fig.rel] if posture is not None else []
     return ReproductionSummary(n_pass, n_fail, n_not, md_path, html_path, tuple(paths))

@@ -54,6 +54,13 @@ def build_setup(s: Scenario) -> RunSetup:
     """Check and build the run's pieces (ValueError naming the field, as simulate does).
 
     The nodes run the kernels: an option they do not have yet is refused here, naming it."""
+    if s.rov.actuation != "nomad" or s.arm.urdf is not None:
+        raise ValueError(
+            "rov.actuation: the runtime's nodes run the thesis's ZENOM (the Zebra-Zero on the "
+            f"Nomad); this scenario's vehicle is {s.rov.model!r} actuated by "
+            f"{s.rov.actuation!r}{' with a URDF arm' if s.arm.urdf else ''}, which the "
+            "simulator runs (uvms run) and the nodes do not yet"
+        )
     arm, mounting = zebra_zero(), zenom_mounting()
     why = kernel_unsupported(arm, mounting, s.arm)
     if why is not None:

@@ -77,7 +77,8 @@ def builtin_names() -> tuple[str, ...]:
 def builtin_path(name: str) -> Traversable:
     """The packaged file ``NAME.toml`` of a built-in scenario (``ValueError`` if unknown)."""
     if name not in _ALL_BUILTINS:
-        raise ValueError(f"{name!r}: not a built-in scenario (built-ins: {', '.join(_ALL_BUILTINS)})")
+        names = ", ".join(_ALL_BUILTINS)
+        raise ValueError(f"{name!r}: not a built-in scenario (built-ins: {names})")
     return resources.files("uvms.scenarios").joinpath(f"{name}.toml")
 
 

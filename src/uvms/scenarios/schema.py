@@ -520,7 +520,8 @@ class RovSpec:
         _set(self, "current_w", _vec("current_w", self.current_w, 3))
         if self.model == "reduced" and self.current_w[2] != 0.0:
             raise ValueError(
-                f"current_w: the reduced model moves in the plane; z must be 0, got {self.current_w!r}"
+                "current_w: the reduced model moves in the plane; z must be 0, got "
+                f"{self.current_w!r}"
             )
         if self.actuation == "nomad" and self.model != "reduced":
             raise ValueError(
@@ -735,7 +736,8 @@ class StabilitySpec:
 class Scenario:
     """One run. duration_s > 0; plant_dt_s > 0 (default 1 ms) must divide both control
     periods into whole ticks. q0_deg: initial joints (deg), default q* (6.4); vehicle0: initial
-    (x m, y m, yaw deg) of D.1, level, at height vehicle0_z (m, z up). tip_stiffness: K of the compliant tip (N/m, D.3).
+    (x m, y m, yaw deg) of D.1, level, at height vehicle0_z (m, z up). tip_stiffness: K of the
+    compliant tip (N/m, D.3).
     stability: when the run counts as diverged (:class:`StabilitySpec`)."""
 
     name: str = "custom"

@@ -45,7 +45,6 @@ from uvms.scenarios.schema import (
     SurfaceSpec,
     ThrusterSpec,
 )
-from uvms.spatial import rpy_to_rot
 from uvms.tasks import task_from_spec
 from uvms.vehicles.model import vehicle_model
 from uvms.vehicles.thrusters import bluerov2_heavy_thrusters
@@ -65,7 +64,6 @@ __all__ = [
     "build_plant",
     "qdd_max_of",
     "ArmGeom",
-    "mounting_of",
     "platform_records",
 ]
 
@@ -77,14 +75,6 @@ def platform_records(rov: RovSpec, thrusters: ThrusterSpec) -> dict[str, object]
         "rov_model": vehicle_model(rov).record,
         "thr": bluerov2_heavy_thrusters(time_constant_s=thrusters.time_constant_s).record,
     }
-
-
-def mounting_of(s: Scenario) -> Mounting:
-    """The arm's mounting on the vehicle: ``arm.mount_xyz_m`` and ``arm.mount_rpy_deg``
-    (R_vb = Rz Ry Rx of the angles, B.1), or the ZENOM's (D.2) when they are omitted."""
-    if s.arm.mount_xyz_m is None:
-        return Mounting()
-    return Mounting(rpy_to_rot(np.radians(s.arm.mount_rpy_deg)), np.array(s.arm.mount_xyz_m))
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ from uvms.arms.select import arm_of_scenario
 from uvms.arms.urdf import UrdfArm
 from uvms.arms.zebra_zero import ZebraZero
 from uvms.faults import Fault, message
-from uvms.frames import Mounting
+from uvms.frames import Mounting, mounting_of
 from uvms.kernels import loop
 from uvms.kernels.jit import jit_disabled
 from uvms.scenarios.schema import Scenario
@@ -36,7 +36,6 @@ from uvms.sim.params import (
     build_params,
     build_plant,
     build_surface,
-    mounting_of,
     preferred_posture,
     run_start,
     sensor_params,

@@ -34,7 +34,7 @@ from uvms.arms.select import arm_of_scenario
 from uvms.arms.urdf import UrdfArm
 from uvms.arms.zebra_zero import ZebraZero
 from uvms.atomic import write_text_atomic
-from uvms.frames import Mounting, zenom_mounting
+from uvms.frames import Mounting, mounting_of
 from uvms.sim.result import Result
 from uvms.spatial import make_transform, rot_to_quat, rot_x
 from uvms.viz.scene import (
@@ -414,9 +414,11 @@ def replay_html(
     mounting: Mounting | None = None,
     fps: float = 25.0,
     max_frames: int = 1000,
-    vehicle: str = "nomad",
+    vehicle: str | None = None,
 ) -> str:
     """The replay page of ``result`` as one HTML string (see :func:`write_replay`)."""
+    if vehicle is None:
+        vehicle = "bluerov2" if result.scenario.rov.model == "bluerov2_heavy" else "nomad"
     if vehicle not in VEHICLES:
         raise ValueError(f"vehicle: expected one of {', '.join(VEHICLES)}, got {vehicle!r}")
     arm = arm_of_scenario(result.scenario) if arm is None else arm
@@ -424,7 +426,7 @@ def replay_html(
         raise ValueError(
             f"arm: the replay draws the Zebra-Zero or a UrdfArm, got {type(arm).__name__}"
         )
-    mounting = zenom_mounting() if mounting is None else mounting
+    mounting = mounting_of(result.scenario) if mounting is None else mounting
     span = float(np.nanmax(result.t) - np.nanmin(result.t)) if result.t.size else 0.0
     fps = min(fps, max_frames / span) if span > 0.0 else fps
     if isinstance(arm, UrdfArm):
@@ -484,16 +486,17 @@ def write_replay(
     mounting: Mounting | None = None,
     fps: float = 25.0,
     max_frames: int = 1000,
-    vehicle: str = "nomad",
+    vehicle: str | None = None,
 ) -> Path:
     """Write the 3-D replay of ``result`` to ``path`` (one self-contained HTML file).
 
     arm, mounting: the run's (default the scenario's arm, :func:`uvms.arms.select.arm_of_scenario`:
-    the Zebra-Zero or its ``[arm] urdf``, on the ZENOM's mounting, as :func:`uvms.simulate`).
+    the Zebra-Zero or its ``[arm] urdf``, on its mounting, :func:`uvms.frames.mounting_of`, as
+    :func:`uvms.simulate`).
     fps: frames per second of sim time shown (25), fewer where the run would need more than
     ``max_frames`` frames (1000; the 65 s circle shows about 15 per second). vehicle: the hull
     drawn, one of :data:`VEHICLES` (the Nomad's cylinder, or the BlueROV2 Heavy's frame as a
-    box for the 6-DOF runs, :mod:`uvms.viz.hull_replay`). Written under a
+    box; default the scenario's ``rov.model``). Written under a
     temporary name, then renamed. Returns the path. Raises ``ValueError`` naming ``result``
     when no row has a finite pose, ``arm`` when it is neither a Zebra-Zero nor a UrdfArm
     (``arm.*`` or ``path`` when the scenario's URDF cannot be read), ``vehicle`` when it is
