@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from uvms import _validate
-from uvms.kernels import kinematics
+from uvms.kernels import rotation
 from uvms.spatial import make_transform
 
 __all__ = ["R_wv", "T_wv", "Mounting", "zenom_mounting", "pose_in_world"]
@@ -22,9 +22,9 @@ def R_wv(phi: float) -> np.ndarray:
 
     ``[[sin phi, cos phi, 0], [-cos phi, sin phi, 0], [0, 0, 1]]``: at phi = 0 the vehicle's
     front, its +y axis, points along world +x. Returns (3, 3). The law is the kernel
-    :func:`uvms.kernels.kinematics.R_wv`.
+    :func:`uvms.kernels.rotation.R_wv`.
     """
-    return np.array(kinematics.R_wv(float(phi))).reshape(3, 3)
+    return np.array(rotation.R_wv(float(phi))).reshape(3, 3)
 
 
 def T_wv(eta: np.ndarray) -> np.ndarray:

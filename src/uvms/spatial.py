@@ -10,14 +10,16 @@ Conventions (thesis chapter 2 and appendices A-C):
 - Twists and wrenches stack ``[linear; angular]`` (Eq. 2.15): velocity ``[x_dot; omega]`` and
   wrench ``[f; m]``.
 
-Every function is pure: it returns new arrays and never modifies its arguments.
+Every function is pure: it returns new arrays and never modifies its arguments. The
+rotation and quaternion formulas are the kernels of :mod:`uvms.kernels.rotation` (the ground
+floor every kernel uses); the functions here turn arrays into their tuples and back.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from uvms.kernels import orientation, reaction, zebra
+from uvms.kernels import orientation, reaction, rotation
 from uvms.kernels.records import floats
 
 __all__ = [
@@ -81,19 +83,9 @@ def rot_z(angle: float) -> np.ndarray:
 def rpy_to_rot(rpy: np.ndarray) -> np.ndarray:
     """Rotation matrix of RPY angles ``(psi, theta, phi)`` (rad): Rz(phi) Ry(theta) Rx(psi).
 
-    Eq. (B.1a)/(B.1b). Returns (3, 3).
+    Eq. (B.1a)/(B.1b), the kernel :func:`uvms.kernels.rotation.rpy_to_rot`. Returns (3, 3).
     """
-    psi, theta, phi = np.asarray(rpy, dtype=float)
-    cps, sps = np.cos(psi), np.sin(psi)
-    cth, sth = np.cos(theta), np.sin(theta)
-    cph, sph = np.cos(phi), np.sin(phi)
-    return np.array(
-        [
-            [cph * cth, cph * sth * sps - sph * cps, cph * sth * cps + sph * sps],
-            [sph * cth, sph * sth * sps + cph * cps, sph * sth * cps - cph * sps],
-            [-sth, cth * sps, cth * cps],
-        ]
-    )
+    return np.array(rotation.rpy_to_rot(floats(rpy, 3))).reshape(3, 3)
 
 
 def _mat9(R: np.ndarray) -> tuple[float, ...]:
@@ -112,11 +104,11 @@ def rot_to_rpy(R: np.ndarray, branch: int = 0) -> np.ndarray:
     through :func:`rpy_to_rot`. At the representation singularity cos(theta) = 0 only
     ``phi - psi`` (theta = pi/2) or ``phi + psi`` (theta = -pi/2) is defined; this function then
     sets psi = 0 and puts the whole rotation in phi, so the round trip still holds.
-    Returns (3,). The law is the kernel :func:`uvms.kernels.orientation.rot_to_rpy`.
+    Returns (3,). The law is the kernel :func:`uvms.kernels.rotation.rot_to_rpy`.
     """
     if branch not in (0, 1):
         raise ValueError(f"branch: must be 0 or 1, got {branch!r}")
-    return np.array(orientation.rot_to_rpy(_mat9(R), branch))
+    return np.array(rotation.rot_to_rpy(_mat9(R), branch))
 
 
 def rpy_rate_jacobian(rpy: np.ndarray) -> np.ndarray:
@@ -137,20 +129,13 @@ def rpy_rate_jacobian(rpy: np.ndarray) -> np.ndarray:
 def quat_to_rot(Q: np.ndarray) -> np.ndarray:
     """Rotation matrix of a unit quaternion ``Q = (delta, eps_x, eps_y, eps_z)`` (Eq. C.3).
 
-    Q: (4,), normalised here so that small drift does not skew the result. Returns (3, 3).
+    Q: (4,), normalised first so that small drift does not skew the result (the kernel
+    :func:`uvms.kernels.rotation.quat_to_rot`). Returns (3, 3).
     """
-    Q = np.asarray(Q, dtype=float)
-    n = np.linalg.norm(Q)
-    if not n > 0.0:
+    q = floats(Q, 4)
+    if not np.linalg.norm(q) > 0.0:
         raise ValueError("Q: quaternion must be non-zero")
-    d, ex, ey, ez = Q / n
-    return np.array(
-        [
-            [2 * (d * d + ex * ex) - 1, 2 * (ex * ey - d * ez), 2 * (ex * ez + d * ey)],
-            [2 * (ex * ey + d * ez), 2 * (d * d + ey * ey) - 1, 2 * (ey * ez - d * ex)],
-            [2 * (ex * ez - d * ey), 2 * (ey * ez + d * ex), 2 * (d * d + ez * ez) - 1],
-        ]
-    )
+    return np.array(rotation.quat_to_rot(q)).reshape(3, 3)
 
 
 def rot_to_quat(R: np.ndarray) -> np.ndarray:
@@ -158,22 +143,22 @@ def rot_to_quat(R: np.ndarray) -> np.ndarray:
 
     R: (3, 3). Returns (4,). Eq. (C.5) as printed takes each |eps_k| from a diagonal combination
     and its sign from ``sign(r_kj - r_jk)``; that sign is zero at rotations by pi, where the
-    printed formula loses the relative signs of eps. The kernel
-    :func:`uvms.kernels.zebra.rot_to_quat` computes the largest of the four squared components
-    from the diagonal (as C.5 does) and the others from the off-diagonal sums and differences
-    (Shepperd's method), which agrees with (C.5) wherever (C.5) is defined and stays exact at pi.
+    printed formula loses the relative signs of eps (docs/errata.md item 1). The kernel
+    :func:`uvms.kernels.rotation.rot_to_quat` computes the largest of the four squared
+    components from the diagonal (as C.5 does) and the others from the off-diagonal sums and
+    differences (Shepperd's method), which agrees with (C.5) wherever (C.5) is defined and
+    stays exact at pi.
     """
-    return np.array(zebra.rot_to_quat(_mat9(R)))
+    return np.array(rotation.rot_to_quat(_mat9(R)))
 
 
 def quat_multiply(Q1: np.ndarray, Q2: np.ndarray) -> np.ndarray:
     """Quaternion product ``Q1 * Q2``, the quaternion of ``R1 @ R2`` (Eq. C.7).
 
-    Q1, Q2: (4,) scalar first. Returns (4,).
+    Q1, Q2: (4,) scalar first. Returns (4,). The kernel
+    :func:`uvms.kernels.rotation.quat_multiply`.
     """
-    d1, e1 = float(Q1[0]), np.asarray(Q1[1:], dtype=float)
-    d2, e2 = float(Q2[0]), np.asarray(Q2[1:], dtype=float)
-    return np.concatenate(([d1 * d2 - e1 @ e2], d1 * e2 + d2 * e1 + np.cross(e1, e2)))
+    return np.array(rotation.quat_multiply(floats(Q1, 4), floats(Q2, 4)))
 
 
 def quat_inverse(Q: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@ profile s(t) in [0, 1] with continuous velocity moves along them.
 
 The profiles and paths are written once, in the kernels of :mod:`uvms.kernels.tasks`
 (:func:`~uvms.kernels.tasks.timing`, :func:`~uvms.kernels.tasks.task_reference`,
-:func:`~uvms.kernels.tasks.force_reference`) and :func:`uvms.kernels.chain.axis_rotation`
+:func:`~uvms.kernels.tasks.force_reference`) and :func:`uvms.kernels.rotation.axis_rotation`
 (Rodrigues); the classes here hold a task's numbers and call them.
 """
 
@@ -20,8 +20,7 @@ from typing import NamedTuple, Protocol
 import numpy as np
 
 from uvms import _validate
-from uvms.kernels import chain as chain_kernels
-from uvms.kernels import records
+from uvms.kernels import records, rotation
 from uvms.kernels import tasks as task_kernels
 from uvms.kernels.records import floats
 from uvms.scenarios.schema import TaskSpec, TimingSpec
@@ -70,8 +69,8 @@ class Timing:
 
 def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rotation by ``angle`` (rad) about the unit ``axis`` (3,), Rodrigues (2.3)
-    (:func:`uvms.kernels.chain.axis_rotation`); returns (3, 3)."""
-    R = chain_kernels.axis_rotation(floats(axis), math.cos(angle), math.sin(angle))
+    (:func:`uvms.kernels.rotation.axis_rotation`); returns (3, 3)."""
+    R = rotation.axis_rotation(floats(axis), math.cos(angle), math.sin(angle))
     return np.array(R).reshape(3, 3)
 
 

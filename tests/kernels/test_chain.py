@@ -343,24 +343,3 @@ def test_wrist_ik_reports_what_it_cannot_solve(arms):
     _, odd = arms["odd"]  # its wrist link is not on the last three joints
     R_d = chain.chain_fk(q, *odd.kernel_args())[0]
     assert not chain.chain_wrist_ik(R_d, q, q[3:], odd.q_min, odd.q_max, *odd.kernel_args())[0]
-
-
-def test_rotation_log_inverts_rodrigues():
-    rng = np.random.default_rng(19)
-    for theta in (0.0, 1e-9, 0.3, 2.0, np.pi - 1e-7, np.pi):
-        k = rng.normal(size=3)
-        k /= np.linalg.norm(k)
-        R = chain.axis_rotation(tuple(k), np.cos(theta), np.sin(theta))
-        e = np.array(chain.rotation_log(R))
-        Rs = np.reshape(R, (3, 3))
-        assert abs(np.linalg.norm(e) - theta) < 1e-9
-        if 0.0 < theta < np.pi:
-            np.testing.assert_allclose(e, theta * k, atol=1e-9)
-        # axis_rotation against the matrix exponential of S(theta k)
-        S = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]]) * theta
-        expm = np.eye(3) + S + S @ S / 2
-        term = S @ S / 2
-        for j in range(3, 30):
-            term = term @ S / j
-            expm += term
-        np.testing.assert_allclose(Rs, expm, atol=1e-12)

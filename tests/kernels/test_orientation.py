@@ -1,4 +1,7 @@
-"""Tests of uvms.kernels.orientation: RPY, the RPY rate Jacobian, orientation errors, (4.43).
+"""Tests of uvms.kernels.orientation: the RPY error, the RPY rate Jacobian, (4.43).
+
+The conversions it builds on (RPY, quaternions, the rotation angle) are tested with their
+kernels in tests/kernels/test_rotation.py.
 
 Independent references: scipy.spatial.transform.Rotation (RPY = intrinsic "ZYX" Euler angles
 (phi, theta, psi), quaternions, rotation angles), finite differences of rotation matrices for
@@ -13,6 +16,7 @@ from numba.core.registry import CPUDispatcher
 from scipy.spatial.transform import Rotation
 
 import uvms.kernels.orientation as ori
+from uvms.kernels import rotation
 from uvms.kernels.jit import jit_disabled
 
 DEG = math.pi / 180.0
@@ -71,29 +75,6 @@ def test_wrap_angle_range_and_period():
         assert -math.pi <= w < math.pi
         k = (a - w) / (2 * math.pi)
         assert abs(k - round(k)) < 1e-9
-
-
-# --- rot_to_rpy ------------------------------------------------------------------------------
-
-
-def test_rpy_branch_0_matches_scipy():
-    for R in _random_rotations(2, 500):
-        psi, theta, phi = ori.rot_to_rpy(_t(R), 0)
-        phi_s, theta_s, psi_s = Rotation.from_matrix(R).as_euler("ZYX")
-        np.testing.assert_allclose([psi, theta, phi], [psi_s, theta_s, phi_s], atol=1e-12)
-        assert abs(theta) <= math.pi / 2
-
-
-def test_rpy_both_branches_rebuild_the_rotation_also_at_gimbal_lock():
-    rotations = list(_random_rotations(3, 300)) + _gimbal_rotations(4, 50)
-    for R in rotations:
-        r0 = ori.rot_to_rpy(_t(R), 0)
-        r1 = ori.rot_to_rpy(_t(R), 1)
-        np.testing.assert_allclose(_rot(r0), R, atol=1e-9)
-        np.testing.assert_allclose(_rot(r1), R, atol=1e-9)
-        assert abs(r0[1]) <= math.pi / 2 + 1e-12
-        assert abs(r1[1]) >= math.pi / 2 - 1e-9  # theta in [pi/2, 3pi/2], wrapped
-        assert all(-math.pi <= a <= math.pi for a in (*r0, *r1))
 
 
 # --- rpy_error (4.44) ------------------------------------------------------------------------
@@ -155,52 +136,6 @@ def test_rpy_rate_jacobian_reports_the_pitch_singularity():
     assert ok and max(abs(v) for v in J_R) > 1e5  # near, not at, the singularity: large
     E = np.array(ori.rpy_to_omega((0.3, math.pi / 2, -0.7))).reshape(3, 3)
     assert np.linalg.matrix_rank(E, tol=1e-12) == 2  # bounded, of rank 2 there
-
-
-# --- quaternion error and rotation angle ------------------------------------------------------
-
-
-def test_quaternion_error_is_2_delta_eps_of_Qd_Qinv_by_scipy():
-    Rs, Rds = _random_rotations(10, 300), _random_rotations(11, 300)
-    for R, R_d in zip(Rs, Rds, strict=True):
-        x, y, z, w = (Rotation.from_matrix(R_d) * Rotation.from_matrix(R).inv()).as_quat()
-        if w < 0:
-            x, y, z, w = -x, -y, -z, -w
-        e = ori.quaternion_error(_t(R), _t(R_d))
-        np.testing.assert_allclose(e, [2 * w * x, 2 * w * y, 2 * w * z], atol=1e-12)
-        # = sin(angle) axis of the rotation from R to R_d, in w
-        rv = (Rotation.from_matrix(R_d) * Rotation.from_matrix(R).inv()).as_rotvec()
-        angle = np.linalg.norm(rv)
-        np.testing.assert_allclose(e, math.sin(angle) * rv / angle, atol=1e-9)
-
-
-def test_rot_to_quat_matches_scipy_with_scalar_first_and_nonnegative():
-    for R in _random_rotations(12, 300):
-        x, y, z, w = Rotation.from_matrix(R).as_quat()
-        want = np.array([w, x, y, z]) * (1.0 if w >= 0 else -1.0)
-        np.testing.assert_allclose(ori.rot_to_quat(_t(R)), want, atol=1e-12)
-
-
-def test_rotation_angle_matches_scipy():
-    Rs, Rds = _random_rotations(13, 300), _random_rotations(14, 300)
-    for R, R_d in zip(Rs, Rds, strict=True):
-        want = (Rotation.from_matrix(R).inv() * Rotation.from_matrix(R_d)).magnitude()
-        assert ori.rotation_angle(_t(R), _t(R_d)) == pytest.approx(want, abs=1e-12)
-    assert ori.rotation_angle(_t(np.eye(3)), _t(np.eye(3))) == 0.0
-    assert ori.rotation_angle(_t(np.eye(3)), _t(np.diag([1.0, -1.0, -1.0]))) == pytest.approx(
-        math.pi
-    )
-    assert math.isnan(ori.rotation_angle((math.nan,) * 9, _t(np.eye(3))))
-
-
-@pytest.mark.parametrize("angle", [1e-9, 1e-7, 1e-4, 3.0, math.pi - 1e-6])
-def test_rotation_angle_is_exact_to_rounding_at_small_and_large_angles(angle):
-    # acos((tr - 1) / 2) alone gives about 1e-8 of noise near 0; the sine keeps it exact
-    axis = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
-    R = Rotation.from_rotvec([0.4, 0.1, -0.2]).as_matrix()
-    R_d = R @ Rotation.from_rotvec(angle * axis).as_matrix()
-    got = ori.rotation_angle(_t(R), _t(R_d))
-    assert got == pytest.approx(angle, rel=1e-6, abs=1e-15)
 
 
 # --- the command (4.43) ----------------------------------------------------------------------
@@ -281,7 +216,7 @@ def _run_closed_loop(orientation, R0, R_d_of_t, omega_d_of_t, K, T, n):
         w, singular = ori.omega_command(orientation, _t(omega_d_of_t(t)), u_phi, phi, phi_d)
         any_singular |= singular
         R = Rotation.from_rotvec(np.array(w) * T) * R  # world-frame angular velocity
-        angles.append(ori.rotation_angle(_t(R.as_matrix()), _t(R_d_of_t(t + T))))
+        angles.append(rotation.rotation_angle(_t(R.as_matrix()), _t(R_d_of_t(t + T))))
     return np.array(angles), any_singular
 
 
@@ -315,7 +250,7 @@ def test_quaternion_closed_loop_tracks_a_reference_turning_through_pitch_90():
     assert not singular
     pitches = [Rotation.from_matrix(R_d_of_t(k * T)).as_euler("ZYX")[1] for k in range(n)]
     assert max(pitches) > 89.9 * DEG  # the reference does pass pitch 90 deg
-    a0 = ori.rotation_angle(_t(R0), _t(R_d_of_t(0.0)))
+    a0 = rotation.rotation_angle(_t(R0), _t(R_d_of_t(0.0)))
     # with exact feed-forward the error obeys the constant-reference law: tan(a/2) decays
     t = T * np.arange(1, n + 1)
     want = 2 * np.arctan(math.tan(a0 / 2) * np.exp(-K * t))
@@ -348,21 +283,13 @@ def test_rpy_closed_loop_error_decays_exponentially_per_angle():
 
 def test_every_orientation_kernel_runs_as_python_with_the_same_results():
     R, R_d = _random_rotations(16, 2)
-    R_g = _t(_rot((0.3, math.pi / 2, -0.2)))  # gimbal lock: the other code path of rot_to_rpy
     z3, o3 = (0.0, 0.0, 0.0), (0.1, 0.2, 0.3)
     calls = [
         ("wrap_angle", (7.0,)),
-        ("rot_to_rpy", (_t(R), 0)),
-        ("rot_to_rpy", (_t(R), 1)),
-        ("rot_to_rpy", (R_g, 0)),
-        ("rot_to_rpy", (R_g, 1)),
         ("rpy_error", (_t(R), _t(R_d))),
         ("rpy_rate_jacobian", (o3,)),
         ("rpy_rate_jacobian", ((0.1, math.pi / 2, 0.3),)),
         ("rpy_to_omega", (o3,)),
-        ("rot_to_quat", (_t(R),)),
-        ("quaternion_error", (_t(R), _t(R_d))),
-        ("rotation_angle", (_t(R), _t(R_d))),
         ("orientation_error", (ori.ORIENTATION_RPY, _t(R), _t(R_d))),
         ("orientation_error", (ori.ORIENTATION_QUATERNION, _t(R), _t(R_d))),
         ("omega_command_rpy", (o3, (1.0, 0.0, 0.0), o3, (0.0, 0.5, 0.0))),

@@ -7,7 +7,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from uvms.frames import zenom_mounting
-from uvms.kernels.kinematics import R_wv
+from uvms.kernels.rotation import R_wv
 from uvms.kernels.vehicle import heading_reference
 
 

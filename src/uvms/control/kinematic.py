@@ -4,15 +4,16 @@ the constraint frame.
 Each function is a thin wrapper: it converts arrays to the tuples the kernels take, calls the
 one kernel of :mod:`uvms.kernels` that holds the law, and returns new arrays. The laws
 themselves (and their equation numbers) are in :mod:`uvms.kernels.coupled` (damped least
-squares), :mod:`uvms.kernels.orientation` (RPY, quaternion error, rotation angle) and
-:mod:`uvms.kernels.frames` (the surface frame).
+squares), :mod:`uvms.kernels.orientation` (the RPY error and rates),
+:mod:`uvms.kernels.rotation` (quaternion error, rotation angle) and :mod:`uvms.kernels.frames`
+(the surface frame).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from uvms.kernels import coupled, frames, orientation
+from uvms.kernels import coupled, frames, orientation, rotation
 from uvms.kernels.records import floats
 
 __all__ = [
@@ -59,13 +60,14 @@ def rpy_error(R_we: np.ndarray, R_we_d: np.ndarray) -> tuple[np.ndarray, np.ndar
 
 def quaternion_error(R_we: np.ndarray, R_we_d: np.ndarray) -> np.ndarray:
     """Orientation error ``2 delta eps`` of ``Q_d Q^-1`` (world frame), (3,) rad
-    (:func:`uvms.kernels.orientation.quaternion_error`)."""
-    return np.array(orientation.quaternion_error(floats(R_we), floats(R_we_d)))
+    (:func:`uvms.kernels.rotation.quaternion_error`)."""
+    return np.array(rotation.quaternion_error(floats(R_we), floats(R_we_d)))
 
 
 def rotation_angle(R_we: np.ndarray, R_we_d: np.ndarray) -> float:
-    """Angle (rad, in [0, pi]) of ``R_we^T R_we_d`` (:func:`uvms.kernels.orientation`)."""
-    return float(orientation.rotation_angle(floats(R_we), floats(R_we_d)))
+    """Angle (rad, in [0, pi]) of ``R_we^T R_we_d``
+    (:func:`uvms.kernels.rotation.rotation_angle`)."""
+    return float(rotation.rotation_angle(floats(R_we), floats(R_we_d)))
 
 
 def rpy_to_omega(rpy: np.ndarray) -> np.ndarray:

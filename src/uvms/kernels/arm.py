@@ -85,11 +85,11 @@ from uvms.kernels.orientation import (
     ORIENTATION_OPEN_LOOP,
     omega_command,
     orientation_error,
-    rotation_angle,
 )
 from uvms.kernels.pid import PidState, pid_step
 from uvms.kernels.records import codes
-from uvms.kernels.zebra import quaternion_error, wrist_ik
+from uvms.kernels.rotation import quaternion_error, rotation_angle
+from uvms.kernels.zebra import wrist_ik
 from uvms.scenarios.schema import ArmSpec
 
 __all__ = [

@@ -28,16 +28,14 @@ import math
 
 from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import add, cross, mm, mmt, mtm, mtv, mv, scale, solve3, sub
-from uvms.kernels.zebra import is_rotation, rot_to_quat
+from uvms.kernels.rotation import is_rotation, rotation_log
 
 __all__ = [
     "REVOLUTE",
     "PRISMATIC",
-    "axis_rotation",
     "chain_fk",
     "chain_jacobian",
     "wrist_blocks",
-    "rotation_log",
     "chain_wrist_ik",
 ]
 
@@ -49,20 +47,6 @@ _IK_TOL = 1e-12  # rad, rotation angle of R_bp_d R_bp(q)^T at convergence
 _IK_STEP_TOL = 1e-7  # rad: a Newton step this short leaves an error of order its square
 _IK_MAX_STEP = 0.5  # rad, the largest Newton step (keeps far starts on the nearest branch)
 _IK_LIMIT_TOL = 1e-12  # rad, as uvms.kernels.zebra.wrist_ik
-
-
-@kernel
-def axis_rotation(a, c, s):
-    """Rotation by the angle with cosine c, sine s about the unit axis a: Rodrigues (2.3).
-
-    ``R = c I + s S(a) + (1 - c) a a^T``; a: 3-tuple, returns a 9-tuple.
-    """
-    k = 1.0 - c
-    return (
-        c + k * a[0] * a[0], k * a[0] * a[1] - s * a[2], k * a[0] * a[2] + s * a[1],
-        k * a[0] * a[1] + s * a[2], c + k * a[1] * a[1], k * a[1] * a[2] - s * a[0],
-        k * a[0] * a[2] - s * a[1], k * a[1] * a[2] + s * a[0], c + k * a[2] * a[2],
-    )  # fmt: skip
 
 
 @kernel(inline=True)
@@ -196,21 +180,6 @@ def wrist_blocks(J_p):
         J_p[5, 3], J_p[5, 4], J_p[5, 5],
     )  # fmt: skip
     return J11, J21, J22
-
-
-@kernel
-def rotation_log(R):
-    """theta k (3-tuple, rad) with ``R = Rot(k, theta)``, 0 <= theta <= pi (inverse of 2.3).
-
-    From the unit quaternion (delta, eps) of R (delta >= 0): theta = 2 atan2(|eps|, delta);
-    exact near theta = 0 (limit 2 eps) and at theta = pi.
-    """
-    d, e1, e2, e3 = rot_to_quat(R)
-    s = math.sqrt(e1 * e1 + e2 * e2 + e3 * e3)
-    if s < 1e-300:
-        return (2.0 * e1, 2.0 * e2, 2.0 * e3)
-    f = 2.0 * math.atan2(s, d) / s
-    return (f * e1, f * e2, f * e3)
 
 
 @kernel(inline=True)

@@ -37,10 +37,10 @@ import numpy as np
 
 from uvms.kernels import records
 from uvms.kernels.arm import hybrid_law, limit_rates
-from uvms.kernels.chain import rotation_log
 from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import add, cross, dls3, mm, mtv, mv, sub, tr
 from uvms.kernels.pid import PidState, pid_step
+from uvms.kernels.rotation import rotation_log
 from uvms.kernels.rov6 import restoring
 from uvms.kernels.thrusters import allocate, thrust_to_command
 

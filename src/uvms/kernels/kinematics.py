@@ -35,6 +35,7 @@ from uvms.kernels import records
 from uvms.kernels.chain import chain_fk, chain_jacobian, wrist_blocks
 from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import add, cond3, det3, mm, mv, singular_extremes, skew, sub
+from uvms.kernels.rotation import R_wv
 from uvms.kernels.zebra import fk_wrist, jacobian_wrist
 
 __all__ = [
@@ -51,7 +52,6 @@ __all__ = [
     "mat33",
     "put3",
     "put9",
-    "R_wv",
 ]
 
 _Z3 = (0.0,) * 3
@@ -133,20 +133,13 @@ def put9(a, m):
         a[i] = m[i]
 
 
-@kernel
-def R_wv(phi):
-    """Rotation of v into w for the heading phi (D.1), 9-tuple."""
-    sp, cp = math.sin(phi), math.cos(phi)
-    return (sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0)
-
-
 @kernel(inline=True)
 def _put_pose(kin, eta, R_bp, x_bp, R_be, x_be, R_vb, x_b_v, tool_is_wrist):
     """Write the poses of ``kin`` from the arm's (in b) and the vehicle pose eta (D.1, D.2).
 
     tool_is_wrist: R_be is R_bp (the Zebra-Zero), so R_we is R_wp (one product fewer)."""
-    sp, cp = math.sin(eta[2]), math.cos(eta[2])
-    Rw = (sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0)  # R_wv (D.1)
+    Rw = R_wv(eta[2])  # (D.1)
+    sp, cp = Rw[0], Rw[1]
     x_v = (eta[0], eta[1], 0.0)
     R_wb = mm(Rw, R_vb)
     x_b_w = add(x_v, mv(Rw, x_b_v))

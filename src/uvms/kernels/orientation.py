@@ -12,8 +12,9 @@ The closed-loop orientation law (4.43) is split so that the PID stays the caller
 3. :func:`omega_command` turns ``u_phi`` and the reference's ``omega_d`` into the world
    angular velocity wanted for the tool.
 
-The quaternion kernels :func:`rot_to_quat` and :func:`quaternion_error` live in
-:mod:`uvms.kernels.zebra` and are re-exported here, the module of their concept.
+The conversions these build on (:func:`~uvms.kernels.rotation.rot_to_rpy` (B.3)/(B.4),
+:func:`~uvms.kernels.rotation.quaternion_error`, the rotation angle) are the ground floor's,
+:mod:`uvms.kernels.rotation`.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import math
 from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import add, mv
 from uvms.kernels.records import codes
-from uvms.kernels.zebra import quaternion_error, rot_to_quat
+from uvms.kernels.rotation import quaternion_error, rot_to_rpy
 from uvms.scenarios.schema import ArmSpec
 
 __all__ = [
@@ -32,13 +33,9 @@ __all__ = [
     "ORIENTATION_RPY",
     "ORIENTATION_QUATERNION",
     "wrap_angle",
-    "rot_to_rpy",
     "rpy_error",
     "rpy_rate_jacobian",
     "rpy_to_omega",
-    "rot_to_quat",
-    "quaternion_error",
-    "rotation_angle",
     "orientation_error",
     "omega_command_rpy",
     "omega_command_quaternion",
@@ -54,7 +51,6 @@ ORIENTATION_OPEN_LOOP, ORIENTATION_RPY, ORIENTATION_QUATERNION = codes(
 )
 
 _TWO_PI = 2.0 * math.pi
-_GIMBAL = 1e-9  # cos(theta) below which (B.3) is replaced by the gimbal-lock solution
 _SINGULAR = 1e-12  # |cos(theta)| below which J_R of (2.20) is reported singular
 
 
@@ -62,40 +58,6 @@ _SINGULAR = 1e-12  # |cos(theta)| below which J_R of (2.20) is reported singular
 def wrap_angle(a):
     """Angle ``a`` (rad, float) wrapped to [-pi, pi)."""
     return (a + math.pi) % _TWO_PI - math.pi
-
-
-@kernel
-def _wrap_closed(a):
-    """Angle ``a`` (rad) wrapped to (-pi, pi] (the range of :func:`uvms.spatial.rot_to_rpy`)."""
-    return math.pi - (math.pi - a) % _TWO_PI
-
-
-@kernel
-def rot_to_rpy(R, branch):
-    """RPY angles ``(psi, theta, phi)`` (rad, 3-tuple) of the rotation ``R`` (9-tuple), (B.3)/(B.4).
-
-    branch: 0 gives theta in [-pi/2, pi/2] (B.3); 1 the other solution, theta in
-    [pi/2, 3pi/2] wrapped to (-pi, pi] (B.4); any other value is taken as 0. Both rebuild R by
-    (B.1). At the representation singularity cos(theta) < 1e-9 only ``phi -+ psi`` is defined:
-    psi = 0 and the whole rotation goes into phi (branch 1: psi = pi), as
-    :func:`uvms.spatial.rot_to_rpy` does.
-    """
-    c_theta = math.hypot(R[7], R[8])  # |cos theta| = |(r32, r33)|
-    if c_theta < _GIMBAL:  # gimbal lock: R = Rz(phi) Ry(+-pi/2) Rx(psi) depends on phi -+ psi
-        theta = math.atan2(-R[6], 0.0)
-        phi = math.atan2(-R[1], R[4])
-        if branch == 1:  # the same rotation with theta' = pi - theta, psi' = pi, phi' = phi + pi
-            return (math.pi, _wrap_closed(math.pi - theta), _wrap_closed(phi + math.pi))
-        return (0.0, theta, phi)
-    if branch == 1:
-        psi = math.atan2(-R[7], -R[8])  # (B.4a)
-        theta = math.atan2(-R[6], -c_theta)  # (B.4b)
-        phi = math.atan2(-R[3], -R[0])  # (B.4c)
-        return (psi, theta, phi)
-    psi = math.atan2(R[7], R[8])  # (B.3a)
-    theta = math.atan2(-R[6], c_theta)  # (B.3b)
-    phi = math.atan2(R[3], R[0])  # (B.3c)
-    return (psi, theta, phi)
 
 
 @kernel
@@ -158,33 +120,6 @@ def rpy_to_omega(rpy):
         s_phi * c_theta, c_phi, 0.0,
         -s_theta, 0.0, 1.0,
     )  # fmt: skip
-
-
-@kernel
-def rotation_angle(R_we, R_we_d):
-    """Angle (rad, in [0, pi]) of ``M = R_we^T R_we_d`` between two rotations (9-tuples).
-
-    ``atan2(|vee(M - M^T)| / 2, (tr M - 1) / 2)``: the sine and the cosine of the angle, so it
-    is exact to rounding at every angle. (``acos((tr M - 1) / 2)`` alone turns a rounding of
-    1e-16 in M into 1e-8 rad near 0.) Returns NaN for non-finite input.
-    """
-    A, B = R_we, R_we_d
-    # M = A^T B, M_ij = sum_k A_ki B_kj
-    m01 = A[0] * B[1] + A[3] * B[4] + A[6] * B[7]
-    m02 = A[0] * B[2] + A[3] * B[5] + A[6] * B[8]
-    m10 = A[1] * B[0] + A[4] * B[3] + A[7] * B[6]
-    m12 = A[1] * B[2] + A[4] * B[5] + A[7] * B[8]
-    m20 = A[2] * B[0] + A[5] * B[3] + A[8] * B[6]
-    m21 = A[2] * B[1] + A[5] * B[4] + A[8] * B[7]
-    t = 0.0  # tr M
-    t += A[0] * B[0] + A[3] * B[3] + A[6] * B[6]
-    t += A[1] * B[1] + A[4] * B[4] + A[7] * B[7]
-    t += A[2] * B[2] + A[5] * B[5] + A[8] * B[8]
-    c = (t - 1.0) / 2.0
-    s = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
-    if not (math.isfinite(c) and math.isfinite(s)):
-        return math.nan
-    return math.atan2(s, c)
 
 
 @kernel

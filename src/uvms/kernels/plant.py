@@ -170,8 +170,7 @@ def follow_and_measure(ps, kin, p, pushes, noise, nu, t_next):
     measure."""
     d = p.d
     put3(ps.nu, nu)
-    sp, cp = kin.sin_phi, kin.cos_phi  # R_wv of the heading now (D.1), from the last measure
-    cmd = mv((sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0), nu)  # fig. 3.5
+    cmd = mv(mat9(kin.R_wv), nu)  # fig. 3.5: R_wv (D.1) of the last measure's heading
     nomad_step(p.nomad, ps.eta, ps.eta_dot, cmd, d.dt, d.nomad_exp, d.nomad_expm1)
     measure(ps, kin, p, pushes, noise, t_next, False)
 

@@ -27,9 +27,9 @@ from __future__ import annotations
 
 import math
 
-from uvms.kernels.chain import axis_rotation
 from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import add, cross, mm, mtv, mv, scale
+from uvms.kernels.rotation import axis_rotation
 
 __all__ = [
     "restoring",

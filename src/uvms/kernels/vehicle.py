@@ -38,10 +38,11 @@ import numpy as np
 
 from uvms.kernels import records
 from uvms.kernels.jit import kernel
-from uvms.kernels.kinematics import R_wv, mat9, mat33, vec3
-from uvms.kernels.linalg import add, dot, mm, mv, sub, tr
+from uvms.kernels.kinematics import mat9, mat33, vec3
+from uvms.kernels.linalg import add, dot, mm, mtv, mv, sub, tr
 from uvms.kernels.orientation import wrap_angle
 from uvms.kernels.pid import PidState, pid_step
+from uvms.kernels.rotation import R_wv
 
 __all__ = [
     "VehicleState", "init_vehicle_state", "heading_reference", "vehicle_step", "nav_check",
@@ -127,8 +128,7 @@ def vehicle_step(st, p, kin, eta, w, ref_x, ref_R):
     ref2 = phi + st.mu  # (4.57)
     st.eta_ref[0], st.eta_ref[1], st.eta_ref[2] = xr0, xr1, ref2  # (4.58)
     e0, e1, e2 = xr0 - eta0, xr1 - eta1, wrap_angle(ref2 - eta2)
-    sp, cp = math.sin(eta2), math.cos(eta2)
-    e_v = (sp * e0 + (-cp) * e1, cp * e0 + sp * e1, e2)  # (4.59): R_wv^T e
+    e_v = mtv(R_wv(eta2), (e0, e1, e2))  # (4.59): R_wv^T e
     g = v.gains
     tm = v.tau_max  # the thrusters' bound, 0: none
     lim = (

@@ -11,7 +11,8 @@ from __future__ import annotations
 import math
 
 from uvms.kernels.jit import kernel
-from uvms.kernels.linalg import mm, mtm, mv
+from uvms.kernels.linalg import mm, mv
+from uvms.kernels.rotation import is_rotation
 
 __all__ = [
     "link_frames",
@@ -19,8 +20,6 @@ __all__ = [
     "R03",
     "jacobian_wrist",
     "wrist_ik",
-    "rot_to_quat",
-    "quaternion_error",
 ]
 
 
@@ -101,21 +100,6 @@ def jacobian_wrist(q, L1, L2):
 
 
 @kernel
-def is_rotation(R):
-    G = mtm(R, R)
-    for i in range(9):
-        ident = 1.0 if i % 4 == 0 else 0.0
-        if not abs(G[i] - ident) <= 1e-9 + 1e-5 * ident:
-            return False
-    det = (
-        R[0] * (R[4] * R[8] - R[5] * R[7])
-        - R[1] * (R[3] * R[8] - R[5] * R[6])
-        + R[2] * (R[3] * R[7] - R[4] * R[6])
-    )
-    return det >= 0.0
-
-
-@kernel
 def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
     """(ok, q4, q5, q6) of :func:`uvms.arms.zebra_zero.wrist_ik` (rad).
 
@@ -168,47 +152,3 @@ def wrist_ik(R_bp, q0, q1, q2, p4, p5, p6, lo4, lo5, lo6, hi4, hi5, hi6):
                         r6 = min(max(x6, lo6), hi6)
                         found = True
     return found, r4, r5, r6
-
-
-@kernel
-def rot_to_quat(R):
-    """Unit quaternion (delta, e1, e2, e3), delta >= 0, of the rotation R (9-tuple), (C.5).
-
-    Shepperd's method: equal to the printed (C.5) wherever it is defined, and exact at the
-    rotations by pi where (C.5) loses the signs (docs/errata.md item 1).
-    """
-    t = R[0] + R[4] + R[8]
-    sq = (t + 1.0, 1.0 + 2 * R[0] - t, 1.0 + 2 * R[4] - t, 1.0 + 2 * R[8] - t)
-    k = 0
-    for i in range(1, 4):
-        if sq[i] > sq[k]:
-            k = i
-    s = 0.5 * math.sqrt(max(sq[k], 0.0))
-    f = 0.25 / s
-    if k == 0:
-        Q = (s, (R[7] - R[5]) * f, (R[2] - R[6]) * f, (R[3] - R[1]) * f)
-    elif k == 1:
-        Q = ((R[7] - R[5]) * f, s, (R[1] + R[3]) * f, (R[2] + R[6]) * f)
-    elif k == 2:
-        Q = ((R[2] - R[6]) * f, (R[1] + R[3]) * f, s, (R[5] + R[7]) * f)
-    else:
-        Q = ((R[3] - R[1]) * f, (R[2] + R[6]) * f, (R[5] + R[7]) * f, s)
-    if Q[0] < 0.0:
-        Q = (-Q[0], -Q[1], -Q[2], -Q[3])
-    n = math.sqrt(Q[0] * Q[0] + Q[1] * Q[1] + Q[2] * Q[2] + Q[3] * Q[3])
-    return (Q[0] / n, Q[1] / n, Q[2] / n, Q[3] / n)
-
-
-@kernel
-def quaternion_error(R, R_d):
-    """``2 delta eps`` of ``Q_d Q^-1`` (3-tuple, rad), :func:`uvms.control.kinematic...`."""
-    d2, x2, y2, z2 = rot_to_quat(R_d)
-    d1, x1, y1, z1 = rot_to_quat(R)
-    x1, y1, z1 = -x1, -y1, -z1  # the inverse of Q
-    d = d2 * d1 - (x2 * x1 + y2 * y1 + z2 * z1)
-    ex = d2 * x1 + d1 * x2 + (y2 * z1 - z2 * y1)
-    ey = d2 * y1 + d1 * y2 + (z2 * x1 - x2 * z1)
-    ez = d2 * z1 + d1 * z2 + (x2 * y1 - y2 * x1)
-    if d < 0.0:
-        d, ex, ey, ez = -d, -ex, -ey, -ez
-    return (2.0 * d * ex, 2.0 * d * ey, 2.0 * d * ez)

@@ -12,7 +12,7 @@ tau (3,) (v: N, N, N m) held over it:
    :class:`~uvms.scenarios.schema.RovSpec` with ``m`` the added mass), and the added mass's
    inertia ``-M_A nu_dot`` with nu_dot the body acceleration of the last step (a lag of one
    step: stable while M_A is smaller than the rigid inertia, here at most 0.43 of it);
-   carried to w by R_wv (D.1, :func:`uvms.kernels.kinematics.R_wv`);
+   carried to w by R_wv (D.1, :func:`uvms.kernels.rotation.R_wv`);
 3. the weight's compensation (the buoyancy, :mod:`uvms.mujoco.model`), the pushes
    (:func:`uvms.kernels.contact.push_force`) and the ``[tool]``'s weight and buoyancy through
    ``xfrc_applied``; a push acts at the rigid tool point e, as in the internal plant (where
@@ -42,9 +42,10 @@ from uvms.control.ticks import entry, one
 from uvms.frames import Mounting
 from uvms.kernels import records
 from uvms.kernels.contact import contact, push_force
-from uvms.kernels.kinematics import R_wv, arm_pose, put3, vec3
+from uvms.kernels.kinematics import arm_pose, put3, vec3
 from uvms.kernels.linalg import mtv, mv
 from uvms.kernels.plant import sense
+from uvms.kernels.rotation import R_wv
 from uvms.kernels.rov import nu_dot
 from uvms.kernels.tool import tool_wrench
 from uvms.mujoco.model import CONTACT_SOLREF, GRAVITY, SERVO_DAMPING_RATIO, build_model
