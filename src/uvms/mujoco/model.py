@@ -59,6 +59,7 @@ import numpy as np
 from uvms.arms.urdf import zebra_zero_urdf_path
 from uvms.frames import Mounting
 from uvms.scenarios.schema import Scenario
+from uvms.spatial import rot_to_quat, rpy_to_rot
 
 __all__ = [
     "RIGID_MASS_KG",
@@ -132,18 +133,6 @@ class UrdfChain:
         return float(sum(self.links[n].mass for n in [self.base] + [j.child for j in self.joints]))
 
 
-def _rpy(rpy: np.ndarray) -> np.ndarray:
-    """URDF rpy (fixed axes x, y, z): R = Rz(y) Ry(p) Rx(r)."""
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), \
-        math.sin(y)  # fmt: skip
-    return np.array([
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ])  # fmt: skip
-
-
 def _vec(el: ET.Element | None, key: str, default: str = "0 0 0") -> np.ndarray:
     text = default if el is None else el.get(key, default)
     return np.array([float(v) for v in text.split()])
@@ -162,7 +151,7 @@ def read_chain(path: str | Path, base: str, tip: str, wrist: str) -> UrdfChain:
             links[el.get("name")] = Link(0.0, np.zeros(3), np.zeros((3, 3)))
             continue
         o = inertial.find("origin")
-        R = _rpy(_vec(o, "rpy"))
+        R = rpy_to_rot(_vec(o, "rpy"))  # URDF rpy: Rz(y) Ry(p) Rx(r), (B.1)
         i = inertial.find("inertia")
         g = {k: float(i.get(k, "0")) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
         I_l = np.array([
@@ -185,8 +174,8 @@ def read_chain(path: str | Path, base: str, tip: str, wrist: str) -> UrdfChain:
             raise ValueError(f"arm.tip_link: {tip!r} does not descend from {base!r} in {path}")
         el, o, lim = by_child[link]
         chain.append(Joint(
-            name=el.get("name"), kind=el.get("type"), pos=_vec(o, "xyz"), R=_rpy(_vec(o, "rpy")),
-            axis=_vec(el.find("axis"), "xyz", "1 0 0"),
+            name=el.get("name"), kind=el.get("type"), pos=_vec(o, "xyz"),
+            R=rpy_to_rot(_vec(o, "rpy")), axis=_vec(el.find("axis"), "xyz", "1 0 0"),
             lower=float(lim.get("lower", "-inf")) if lim is not None else -math.inf,
             upper=float(lim.get("upper", "inf")) if lim is not None else math.inf,
             effort=float(lim.get("effort", "0")) if lim is not None else 0.0, child=link,
@@ -230,13 +219,10 @@ def _f(v) -> str:
 
 
 def _quat(R: np.ndarray) -> str:
-    """MuJoCo quaternion (w, x, y, z) of the rotation R."""
-    t = R[0, 0] + R[1, 1] + R[2, 2]
-    w = math.sqrt(max(0.0, 1.0 + t)) / 2.0
-    x = math.copysign(math.sqrt(max(0.0, 1.0 + 2 * R[0, 0] - t)) / 2.0, R[2, 1] - R[1, 2])
-    y = math.copysign(math.sqrt(max(0.0, 1.0 + 2 * R[1, 1] - t)) / 2.0, R[0, 2] - R[2, 0])
-    z = math.copysign(math.sqrt(max(0.0, 1.0 + 2 * R[2, 2] - t)) / 2.0, R[1, 0] - R[0, 1])
-    return _f((w, x, y, z))
+    """MuJoCo quaternion (w, x, y, z) of the rotation R (3, 3): (delta, eps) of (C.5) by
+    Shepperd's method (:func:`uvms.spatial.rot_to_quat`), right also at the rotations by pi
+    where the printed (C.5) loses the signs of eps (docs/errata.md item 1)."""
+    return _f(rot_to_quat(R))
 
 
 def _inertial(link: Link) -> str:
