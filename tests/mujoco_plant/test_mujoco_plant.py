@@ -12,8 +12,8 @@ mujoco = pytest.importorskip("mujoco")
 from scipy.integrate import solve_ivp  # noqa: E402
 
 from uvms.arms.select import arm_of_scenario  # noqa: E402
-from uvms.control.ticks import one  # noqa: E402
 from uvms.frames import zenom_mounting  # noqa: E402
+from uvms.kernels.records import one  # noqa: E402
 from uvms.mujoco.model import build_model, read_chain, rigid_split  # noqa: E402
 from uvms.mujoco.plant import MujocoPlant  # noqa: E402
 from uvms.scenarios import load_scenario  # noqa: E402

@@ -14,9 +14,9 @@ import pytest
 pytest.importorskip("mujoco")
 
 from uvms.arms.select import arm_of_scenario  # noqa: E402
-from uvms.control.ticks import one  # noqa: E402
 from uvms.frames import R_wv, zenom_mounting  # noqa: E402
 from uvms.kernels import records  # noqa: E402
+from uvms.kernels.records import one  # noqa: E402
 from uvms.kernels.tool import tool_wrench  # noqa: E402
 from uvms.mujoco.plant import MujocoPlant  # noqa: E402
 from uvms.scenarios import load_scenario  # noqa: E402

@@ -13,7 +13,7 @@ import pytest
 from runtime_support import Peer
 
 from uvms.control import ticks
-from uvms.kernels import loop
+from uvms.kernels import loop, records
 from uvms.runtime.arm_node import ArmNode
 from uvms.runtime.clock import FakeClock
 from uvms.runtime.messages import FaultReset, JointState, MsgType, Odometry, WrenchStamped
@@ -46,7 +46,7 @@ def _simulator_at_start(setup):
 def _seen(arm_state, setup, kin, w):
     """What a law with this arm state sees of the reading w at the kinematics kin."""
     out = np.zeros(6)
-    ticks.contact_wrench_tick(ticks.one(arm_state), ticks.one(setup.params.p), kin,
+    ticks.contact_wrench_tick(records.one(arm_state), records.one(setup.params.p), kin,
                               np.ascontiguousarray(w, dtype=float), out)  # fmt: skip
     return out
 

@@ -87,7 +87,7 @@ class ArmController:
         self.arm, self.mounting, self.spec = arm, mounting, spec
         self.K = float(tip_stiffness)
         self._kin_dtype = records.dtype_of(kin_kernels.Kinematics())
-        self.p = ticks.one(
+        self.p = records.one(
             controller_params(arm, mounting, arm_spec=spec, tip_stiffness=tip_stiffness,
                               tool=tool)  # fmt: skip
         )
@@ -99,7 +99,7 @@ class ArmController:
         For the kernels' options, a structured array of one element, the
         :class:`uvms.kernels.arm.ArmState` record (fields by name: ``state["u"][0]``,
         ``state["fault"][0]``)."""
-        return ticks.one(arm_kernels.init_arm_state(self.arm.n))
+        return records.one(arm_kernels.init_arm_state(self.arm.n))
 
     def kinematics(self, q: np.ndarray, eta: np.ndarray):
         """The tick's :class:`uvms.kernels.kinematics.Kinematics` at joints q (6,) rad and

@@ -5,14 +5,15 @@ of :mod:`uvms.kernels` that hold the laws.
 Why: a numba call from Python that passes a record (``np.record``) spends about 17 us typing
 it, one that passes a structured array about 0.5 us. So the records (parameters ``p``,
 states, the tick's :class:`uvms.kernels.kinematics.Kinematics`) travel here as structured
-arrays of one element, ``a[0]`` the record (see :func:`one`), and the kernels get the record.
+arrays of one element, ``a[0]`` the record (see :func:`uvms.kernels.records.one`), and the
+kernels get the record.
 
-The entry points are compiled by :func:`entry`: as the kernels (numba, cached on disk), but
-holding the GIL. In a runtime node the transport's threads wait for the GIL; a call that
-released it would hand it to them and wait to get it back (in ``uvms up`` line-contact on a
-2-core machine this doubled the arm's compute p99). The kernels they call are compiled into
-them, so nothing else changes; :func:`uvms.kernels.jit.jit_disabled` runs them as Python
-too.
+The entry points are compiled by :func:`uvms.kernels.jit.entry`: as the kernels (numba,
+cached on disk), but holding the GIL. In a runtime node the transport's threads wait for the
+GIL; a call that released it would hand it to them and wait to get it back (in ``uvms up``
+line-contact on a 2-core machine this doubled the arm's compute p99). The kernels they call
+are compiled into them, so nothing else changes; :func:`uvms.kernels.jit.jit_disabled` runs
+them as Python too.
 
 Entry points (arrays float64; ``p``: the run's parameters, from
 :func:`uvms.sim.params.build_params` or :func:`uvms.control.params.controller_params`):
@@ -55,11 +56,9 @@ Entry points (arrays float64; ``p``: the run's parameters, from
 
 from __future__ import annotations
 
-import numpy as np
-
 from uvms.kernels.arm import arm_step_full
 from uvms.kernels.health import arm_health
-from uvms.kernels.jit import kernel
+from uvms.kernels.jit import entry
 from uvms.kernels.kinematics import arm_jacobians, arm_pose, mat9, vec3
 from uvms.kernels.reaction import tau_e
 from uvms.kernels.rov import rk4_nu
@@ -68,8 +67,6 @@ from uvms.kernels.tool import contact_wrench, tare
 from uvms.kernels.vehicle import nav_check, vehicle_step
 
 __all__ = [
-    "entry",
-    "one",
     "REF_SIZE",
     "ARM_OUT_SIZE",
     "reference_at",
@@ -85,19 +82,6 @@ __all__ = [
 
 REF_SIZE = 20
 ARM_OUT_SIZE = 10
-
-
-def entry(fn):
-    """Compile an entry point: a kernel (:func:`uvms.kernels.jit.kernel`) holding the GIL."""
-    return kernel(fn, release_gil=False)
-
-
-def one(rec) -> np.ndarray:
-    """The structured array of one element holding the record ``rec`` (a copy); a plain
-    structured ndarray (elements ``np.void``, not ``np.record``: fast to index)."""
-    a = np.zeros(1, np.dtype((np.void, rec.dtype)))
-    a[0] = rec
-    return a
 
 
 @entry

@@ -52,7 +52,9 @@ class VehicleController:
         why = kernel_unsupported(arm, mounting, None)
         if why is not None:
             raise ValueError(why)
-        self.p = ticks.one(controller_params(arm, mounting, vehicle_spec=spec, q_star=self.q_star))
+        self.p = records.one(
+            controller_params(arm, mounting, vehicle_spec=spec, q_star=self.q_star)
+        )
         self.w_star = float(self.p[0]["d"]["w_star"])
         self._kin_dtype = records.dtype_of(kin_kernels.Kinematics())
 
@@ -70,7 +72,7 @@ class VehicleController:
         """A new run's state: integrator, filter and heading unwrap reset; the hysteresis
         switch off (not moving) when hysteresis is on: a structured array of one element, the
         :class:`uvms.kernels.vehicle.VehicleState` record (fields by name)."""
-        return ticks.one(init_vehicle_state(self.spec.hysteresis))
+        return records.one(init_vehicle_state(self.spec.hysteresis))
 
     def step(self, state, inp: VehicleInputs):
         """``(new_state, out)``: the control tau for this period (Eqs. 4.48-4.59, 6.5, 6.7);

@@ -23,7 +23,7 @@ from contextlib import contextmanager
 from numba import njit
 from numba.core.registry import CPUDispatcher
 
-__all__ = ["kernel", "jit_disabled"]
+__all__ = ["kernel", "entry", "jit_disabled"]
 
 _PACKAGE = "uvms.kernels"
 _LOCK = threading.Lock()
@@ -48,6 +48,13 @@ def kernel(
     if fn is None:
         return njit(**options)
     return njit(**options)(fn)
+
+
+def entry(fn: Callable) -> Callable:
+    """Compile an entry point: a :func:`kernel` holding the GIL (``release_gil=False``), for
+    the compiled calls that Python callers (runtime nodes, the public classes, the plants'
+    Python loops) make once per tick (:mod:`uvms.control.ticks`)."""
+    return kernel(fn, release_gil=False)
 
 
 def _kernel_modules() -> list:

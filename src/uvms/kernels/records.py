@@ -15,7 +15,7 @@ runs the same code on ``numpy.record``. The dtype of a record is derived from a 
 - a nested dataclass -> a nested record.
 
 Public API: :func:`dtype_of`, :func:`record`, :func:`zeros`, :func:`array_of`,
-:func:`choices`, :func:`choice_index`, :func:`compose`.
+:func:`choices`, :func:`choice_index`, :func:`compose`, :func:`one`.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ import numpy as np
 
 __all__ = [
     "dtype_of", "record", "zeros", "array_of", "choices", "choice_index", "codes", "compose",
-    "floats",
+    "floats", "one",
 ]  # fmt: skip
 
 
@@ -150,6 +150,16 @@ def record(obj: Any) -> np.record:
     rec = zeros(dtype_of(obj))
     _fill(rec, obj)
     return rec
+
+
+def one(rec: Any) -> np.ndarray:
+    """The structured array of one element holding the record ``rec`` (a copy); a plain
+    structured ndarray (elements ``np.void``, not ``np.record``: fast to index). A compiled
+    call that passes it spends about 0.5 us typing it, one that passes the record about 17 us
+    (:mod:`uvms.control.ticks`)."""
+    a = np.zeros(1, np.dtype((np.void, rec.dtype)))
+    a[0] = rec
+    return a
 
 
 def array_of(objs: tuple, template: Any) -> np.ndarray:

@@ -38,10 +38,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from uvms.control.ticks import entry, one
 from uvms.frames import Mounting
 from uvms.kernels import records
 from uvms.kernels.contact import contact, push_force
+from uvms.kernels.jit import entry
 from uvms.kernels.kinematics import arm_pose, put3, vec3
 from uvms.kernels.linalg import mtv, mv
 from uvms.kernels.plant import sense
@@ -217,7 +217,7 @@ class MujocoPlant:
         self.joint_time_constant = float(s.arm.joint_time_constant_s)
         self._act = np.array([m.actuator_actadr[i] for i in range(self.n)])
         self.dt = float(d.dt)
-        self.rov = one(records.record(RovSpec(
+        self.rov = records.one(records.record(RovSpec(
             m=tuple(self.info.added), d_lin=s.rov.d_lin, d_quad=s.rov.d_quad)))  # fmt: skip
         self._buoyancy = self._buoyancy_wrenches()
         self._ft_body = int(m.site_bodyid[site["ft"]])

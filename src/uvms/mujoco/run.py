@@ -26,11 +26,12 @@ import numpy as np
 
 from uvms.arms.base import Arm
 from uvms.arms.select import arm_of_scenario
-from uvms.control.ticks import entry, one
 from uvms.faults import Fault, message
 from uvms.frames import Mounting, zenom_mounting
 from uvms.kernels import loop
+from uvms.kernels.jit import entry
 from uvms.kernels.plant import plant_step
+from uvms.kernels.records import one
 from uvms.scenarios.schema import Scenario
 from uvms.signals import SIGNALS
 from uvms.sim.params import build_params

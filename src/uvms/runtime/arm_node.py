@@ -86,12 +86,12 @@ class ArmNode(ControllerNode):
         super().__init__(cfg, setup, transport, clock, out_dir)
         s = setup.scenario
         n = setup.arm.n
-        self.p = ticks.one(setup.params.p)  # the run's parameters, as the simulator's
+        self.p = records.one(setup.params.p)  # the run's parameters, as the simulator's
         self.hold_p = self.p.copy()
         self.hold_p[0]["arm"] = records.record(hold_spec(s.arm))
-        self.st = ticks.one(init_arm_state(n))  # the law's state (force control)
-        self.hold_st = ticks.one(init_arm_state(n))  # the all-position law's state
-        self.kin = ticks.one(records.record(Kinematics()))  # this tick's kinematics
+        self.st = records.one(init_arm_state(n))  # the law's state (force control)
+        self.hold_st = records.one(init_arm_state(n))  # the all-position law's state
+        self.kin = records.one(records.record(Kinematics()))  # this tick's kinematics
         self.ref = np.zeros(ticks.REF_SIZE)
         self.res = np.zeros(ticks.ARM_OUT_SIZE)
         self.R_wr_out = np.zeros(9)
@@ -171,7 +171,7 @@ class ArmNode(ControllerNode):
         if not fault or msg.code not in ("", code) or self.last_in is None:
             return
         now = self.clock.now_ns()
-        fresh = ticks.one(init_arm_state(self.setup.arm.n))
+        fresh = records.one(init_arm_state(self.setup.arm.n))
         fresh[0]["tare"] = self.st[0]["tare"]  # the sensor's offset stays
         k, q, eta, eta_dot, w, normal, has_normal = self.last_in
         kin, ref = self.kin.copy(), self.ref.copy()

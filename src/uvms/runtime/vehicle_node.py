@@ -41,9 +41,9 @@ class VehicleNode(ControllerNode):
 
     def __init__(self, cfg, setup, transport, clock=None, out_dir=None) -> None:
         super().__init__(cfg, setup, transport, clock, out_dir)
-        self.p = ticks.one(setup.params.p)  # the run's parameters, as the simulator's
-        self.vst = ticks.one(init_vehicle_state(setup.scenario.vehicle.hysteresis))
-        self.kin = ticks.one(records.record(Kinematics()))  # this tick's kinematics
+        self.p = records.one(setup.params.p)  # the run's parameters, as the simulator's
+        self.vst = records.one(init_vehicle_state(setup.scenario.vehicle.hysteresis))
+        self.kin = records.one(records.record(Kinematics()))  # this tick's kinematics
         self.ref = np.zeros(ticks.REF_SIZE)
         self.nu = np.zeros(3)
         self.tau = np.zeros(3)

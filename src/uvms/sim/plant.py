@@ -17,7 +17,7 @@ record and the kinematics of its pose (structured arrays of one element) and rea
 name (``st.q``, ``st.eta``, ``st.reading_wrench`` ...).
 
 The entry points (``plant_init``, ``plant_tick``, ``plant_tick_commanded``) are compiled
-calls (:func:`uvms.control.ticks.entry`) that take the records as structured arrays of one
+calls (:func:`uvms.kernels.jit.entry`) that take the records as structured arrays of one
 element (see :mod:`uvms.control.ticks` for why); they only call the kernels in order.
 """
 
@@ -25,11 +25,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from uvms.control.ticks import entry, one
 from uvms.kernels import kinematics as kin_kernels
 from uvms.kernels import records
 from uvms.kernels.inject import measure_faults
+from uvms.kernels.jit import entry
 from uvms.kernels.plant import init_plant_state, measure, plant_step, plant_step_commanded
+from uvms.kernels.records import one
 
 __all__ = [
     "PlantState", "Plant", "plant_init", "plant_tick", "plant_tick_commanded",
