@@ -10,11 +10,11 @@ import pytest
 pytest.importorskip("mujoco")
 
 from uvms.cli import main  # noqa: E402
-from uvms.mujoco.run import simulate_mujoco  # noqa: E402
 from uvms.report.crosscheck import TOLERANCES, differences  # noqa: E402
 from uvms.scenarios import load_scenario  # noqa: E402
 from uvms.scenarios.schema import FaultSpec, ToolSpec  # noqa: E402
 from uvms.sim import simulate  # noqa: E402
+from uvms.sim.mujoco_run import simulate_mujoco  # noqa: E402
 
 
 def test_the_python_loop_on_the_internal_plant_is_the_compiled_loop():

@@ -18,7 +18,8 @@ _FROZEN = ("signals.py", "faults.py", "scenarios/schema.py")
 # modules outside this package with compiled entry points (they compile the kernels into
 # themselves, so their caches go stale with the kernels')
 _ENTRIES = (
-    "control/ticks.py", "sim/plant.py", "mujoco/run.py", "mujoco/plant.py", "bench/kernels.py",
+    "control/ticks.py", "sim/plant.py", "sim/mujoco_run.py", "mujoco/plant.py",
+    "bench/kernels.py",
 )
 
 

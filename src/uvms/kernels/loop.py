@@ -22,14 +22,15 @@ Kernels:
 - ``log_row(row, st, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, cond, scale)``:
   one row of the log; columns from the names of :data:`uvms.signals.SIGNALS`.
 - ``start_controllers(st, p)``: the controllers' part of the start, on any plant's measured
-  state (the MuJoCo plant's too, :mod:`uvms.mujoco.run`).
+  state (the MuJoCo plant's too, :mod:`uvms.sim.mujoco_run`).
 - ``diverged(st, bounds)``: whether a checked quantity left its bound (records which).
 - ``controller_tick(st, p, t, arm_tick, veh_tick, log)``: the controllers of one tick and the
   log row of an arm tick; True when an arm fault stopped the run.
 - ``control_tick(st, p, k, log)``: plant tick k's schedule around :func:`controller_tick`;
   True when the run is over at k. ``check_step(st, p, k)``: after the plant's step to k,
   the bounds; True when the run diverged. Both plants' loops are these two kernels around
-  their plant's step (the internal one: :func:`run_ticks`; MuJoCo: :mod:`uvms.mujoco.run`).
+  their plant's step (the internal one: :func:`run_ticks`; MuJoCo:
+  :mod:`uvms.sim.mujoco_run`).
 - ``run_ticks(st_a, p_a, pushes, noise, log, k_stop)``: run up to tick k_stop (or the end);
   True when the run is over. st_a, p_a: the state and parameter records as structured arrays
   of one element (``a = np.zeros(1, rec.dtype); a[0] = rec``).

@@ -2,16 +2,18 @@
 
 - :mod:`uvms.mujoco.model`: the MJCF model generated from a scenario (vehicle, arm from its
   URDF, compliant tip, surface, wrist F/T site);
-- :mod:`uvms.mujoco.plant`: :class:`MujocoPlant`, one plant step and its measurement;
-- :mod:`uvms.mujoco.run`: :func:`simulate_mujoco`, the closed loop on it, a
-  :class:`uvms.sim.Result` with the columns of ``signals.csv``.
+- :mod:`uvms.mujoco.plant`: :class:`MujocoPlant`, one plant step and its measurement.
+
+The closed loop on it, a :class:`uvms.sim.Result` with the columns of ``signals.csv``, is
+:func:`uvms.sim.mujoco_run.simulate_mujoco` (``uvms.sim.simulate(..., plant="mujoco")``):
+a loop that runs a scenario belongs to :mod:`uvms.sim`, above the plants.
 
 MuJoCo is an optional dependency: ``pip install -e '.[mujoco]'``.
 """
 
 from __future__ import annotations
 
-__all__ = ["simulate_mujoco", "available"]
+__all__ = ["available"]
 
 
 def available() -> bool:
@@ -20,9 +22,3 @@ def available() -> bool:
 
     return importlib.util.find_spec("mujoco") is not None
 
-
-def simulate_mujoco(*args, **kwargs):  # noqa: ANN002, ANN003, ANN201
-    """:func:`uvms.mujoco.run.simulate_mujoco` (imported on first use)."""
-    from uvms.mujoco.run import simulate_mujoco as run
-
-    return run(*args, **kwargs)

@@ -69,8 +69,8 @@ STIFF_SERVOS = "MuJoCo with 4x faster servos"
 
 
 def _variant(name: str, label: str, overrides: Sequence[str]):  # noqa: ANN202
-    from uvms.mujoco.run import simulate_mujoco
     from uvms.sim import simulate
+    from uvms.sim.mujoco_run import simulate_mujoco
     from uvms.usage import load_scenario_arg
 
     plant, sets, what_if = VARIANTS[label]

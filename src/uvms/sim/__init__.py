@@ -1,17 +1,15 @@
 """Simulation: the run's parameters, the kernel loop, the log and its result."""
 
+from uvms.sim.engine import ENGINES, resolve_engine, unsupported_option
 from uvms.sim.plant import Plant, PlantState
 from uvms.sim.result import CONTRACT_COLUMNS, SIGNALS, Log, Result
 from uvms.sim.simulate import (
-    ENGINES,
     build_plant,
     build_surface,
     preferred_posture,
-    resolve_engine,
     run_start,
     sensor_params,
     simulate,
-    unsupported_option,
 )
 
 __all__ = [

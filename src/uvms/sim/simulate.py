@@ -8,8 +8,8 @@ stepping through a law in a debugger; ``"auto"`` is compiled.
 
 The arm is the scenario's (:func:`uvms.arms.select.arm_of_scenario`: the Zebra-Zero in
 closed form, or the serial chain of ``[arm] urdf``, run by :mod:`uvms.kernels.chain` in the
-same loop) unless ``arm=`` gives one. :func:`unsupported_option` names what the kernels do
-not have: an arm class other than :class:`~uvms.arms.ZebraZero` and
+same loop) unless ``arm=`` gives one. :func:`uvms.sim.engine.unsupported_option` names what
+the kernels do not have: an arm class other than :class:`~uvms.arms.ZebraZero` and
 :class:`~uvms.arms.UrdfArm`, or a chain of other than six joints; such a run is refused with
 a ValueError naming ``arm``, whatever the engine.
 """
@@ -24,14 +24,13 @@ import numpy as np
 
 from uvms.arms.base import Arm
 from uvms.arms.select import arm_of_scenario
-from uvms.arms.urdf import UrdfArm
-from uvms.arms.zebra_zero import ZebraZero
 from uvms.faults import Fault, message
 from uvms.frames import Mounting, zenom_mounting
 from uvms.kernels import loop
 from uvms.kernels.jit import jit_disabled
 from uvms.scenarios.schema import Scenario
 from uvms.signals import SIGNALS
+from uvms.sim.engine import resolve_engine
 from uvms.sim.params import (
     build_params,
     build_plant,
@@ -43,56 +42,13 @@ from uvms.sim.params import (
 from uvms.sim.result import Result
 
 __all__ = [
-    "ENGINES",
     "simulate",
-    "unsupported_option",
-    "resolve_engine",
     "build_plant",
     "build_surface",
     "preferred_posture",
     "run_start",
     "sensor_params",
 ]
-
-ENGINES = ("auto", "compiled", "python")
-
-
-def unsupported_option(s: Scenario, arm: Arm | None, mounting: Mounting | None) -> str | None:
-    """The first option of this run the kernels do not have, or None.
-
-    Kernels: the Zebra-Zero (any :class:`ZebraZeroParams`) in closed form, or a 6-joint
-    serial arm from URDF (:class:`UrdfArm`, the chain kernel), on any :class:`Mounting`, with
-    every option of the scenario (both laws, every orientation and control frame; the
-    decoupled law and the open-loop wrist need a spherical wrist, checked when the run's
-    parameters are built). Not: another arm class, a chain of another length.
-    """
-    if arm is not None and type(arm) not in (ZebraZero, UrdfArm):
-        return (
-            f"arm: {type(arm).__name__} (the kernels have the Zebra-Zero in closed form and "
-            "serial arms from URDF, uvms.arms.UrdfArm)"
-        )
-    if isinstance(arm, UrdfArm) and arm.n != 6:
-        return f"arm: a UrdfArm of {arm.n} joints (the loop runs 6-joint arms)"
-    if mounting is not None and type(mounting) is not Mounting:
-        return f"mounting: {type(mounting).__name__} (expected a uvms.frames.Mounting)"
-    return None
-
-
-def resolve_engine(
-    engine: str, s: Scenario, arm: Arm | None = None, mounting: Mounting | None = None
-) -> str:
-    """ "compiled" or "python" for ``engine`` ("auto" is compiled).
-
-    Raises ValueError naming ``engine`` for an unknown name, or naming the option when the
-    run needs one the kernels lack (:func:`unsupported_option`), whatever the engine.
-    """
-    if engine not in ENGINES:
-        raise ValueError(f"engine: expected one of {', '.join(ENGINES)}, got {engine!r}")
-    reason = unsupported_option(s, arm, mounting)
-    if reason is not None:
-        raise ValueError(f"{reason}: not in the kernels yet (no engine runs it)")
-    return "python" if engine == "python" else "compiled"
-
 
 def simulate(
     scenario: Scenario | str | os.PathLike[str],
@@ -108,12 +64,12 @@ def simulate(
     scenario file (loaded by :func:`uvms.scenarios.load_scenario`; a bad file raises its
     ``ValueError``); anything else is a ``TypeError`` saying what to pass.
     plant: "internal" (default, the kernels' plant) or "mujoco" (the same controllers on the
-    MuJoCo plant, :func:`uvms.mujoco.run.simulate_mujoco`; needs ``pip install
+    MuJoCo plant, :func:`uvms.sim.mujoco_run.simulate_mujoco`; needs ``pip install
     'uvms[mujoco]'``; ``engine`` is then not used). ValueError naming ``plant`` otherwise.
 
     engine: "auto"/"compiled" (the kernels compiled) or "python" (the same kernels with the
     JIT off); ValueError naming ``engine`` for another name, naming ``arm`` for an arm the
-    kernels lack (:func:`unsupported_option`).
+    kernels lack (:func:`uvms.sim.engine.unsupported_option`).
     progress: called with the fraction done (0..1) about every 1 % of the run.
     arm: default the scenario's (:func:`uvms.arms.select.arm_of_scenario`: ``[arm] urdf``
     or the Zebra-Zero; a ValueError names the ``arm.*`` key it does not accept); a given
@@ -161,7 +117,7 @@ def _other_plant(plant, scenario, progress, arm, mounting) -> Result:  # noqa: A
 
     if importlib.util.find_spec("mujoco") is None:
         raise ValueError("plant: mujoco needs the mujoco package (pip install 'uvms[mujoco]')")
-    from uvms.mujoco.run import simulate_mujoco
+    from uvms.sim.mujoco_run import simulate_mujoco
 
     return simulate_mujoco(scenario, progress, arm, mounting, plant="mujoco")
 

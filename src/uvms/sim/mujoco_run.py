@@ -15,6 +15,10 @@ dt under the held outputs (``plant="mujoco"``: :class:`uvms.mujoco.plant.MujocoP
 this loop reproduce :func:`uvms.sim.simulate` exactly), then
 :func:`uvms.kernels.loop.check_step` checks the state's bounds. The start is the plant's own,
 then :func:`uvms.kernels.loop.start_controllers` (the internal loop's).
+
+It is a loop that runs a scenario, as :func:`uvms.sim.simulate` (which calls it for
+``plant="mujoco"``), so it lives here, above :mod:`uvms.mujoco` (the model and the plant it
+steps); nothing in :mod:`uvms.mujoco` imports :mod:`uvms.sim`.
 """
 
 from __future__ import annotations
@@ -34,6 +38,7 @@ from uvms.kernels.plant import plant_step
 from uvms.kernels.records import one
 from uvms.scenarios.schema import Scenario
 from uvms.signals import SIGNALS
+from uvms.sim.engine import resolve_engine
 from uvms.sim.params import build_params
 from uvms.sim.result import Result
 
@@ -98,8 +103,6 @@ def simulate_mujoco(
     naming ``plant`` for another name."""
     if plant not in PLANTS:
         raise ValueError(f"plant: expected one of {', '.join(PLANTS)}, got {plant!r}")
-    from uvms.sim.simulate import resolve_engine
-
     resolve_engine("compiled", scenario, arm, mounting)  # the same refusals as the kernels'
     arm = arm_of_scenario(scenario) if arm is None else arm
     mounting = zenom_mounting() if mounting is None else mounting
