@@ -9,7 +9,8 @@ from runtime_support import KEY, rt_config
 
 from uvms.runtime.config import RuntimeConfig, config_to_toml, load_config
 from uvms.runtime.supervisor import free_ports
-from uvms.runtime.transport import SUBSCRIPTIONS, make_transport
+from uvms.runtime.topics import SUBSCRIPTIONS
+from uvms.runtime.transport import make_transport
 
 
 def _recv_all(tr, timeout_s=2.0, n=1):

@@ -36,7 +36,7 @@ from uvms.runtime.messages import (
 from uvms.runtime.realtime import thread_ids
 from uvms.runtime.roles import RoleTable
 from uvms.runtime.setup import RunSetup
-from uvms.runtime.transport import SUBSCRIPTIONS
+from uvms.runtime.topics import SUBSCRIPTIONS
 
 __all__ = ["Node"]
 

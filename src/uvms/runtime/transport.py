@@ -3,13 +3,7 @@
 A transport moves opaque datagrams by topic; the node encodes and decodes them
 (:mod:`uvms.runtime.messages`), so a junk datagram on either transport is refused the same way.
 
-Topics and who subscribes (:data:`SUBSCRIPTIONS`):
-
-- ``state``: plant -> arm, vehicle (every arm period): the tick's wrench, odometry and joint
-  state as one datagram (:data:`uvms.runtime.messages.MAX_FRAMES`)
-- ``joint_state``, ``wrench``, ``odom``: the same messages one by one (a tool's, a test's)
-- ``arm_cmd``: arm -> plant; ``vehicle_cmd``: vehicle -> plant
-- ``heartbeat``, ``fault``, ``reset``: everyone -> everyone
+Topics and who subscribes: :mod:`uvms.runtime.topics`.
 
 Zenoh: key ``{prefix}/{topic}``; each node listens on ``tcp/{host}:{port}`` and connects to
 the others' endpoints, multicast and gossip scouting off (nothing leaves the listed hosts).
@@ -25,18 +19,9 @@ import socket
 from collections.abc import Mapping
 from typing import Protocol
 
-__all__ = ["TOPICS", "SUBSCRIPTIONS", "Transport", "UdpTransport", "ZenohTransport",
-           "MemoryBus", "make_transport"]  # fmt: skip
+from uvms.runtime.topics import SUBSCRIPTIONS, TOPICS
 
-TOPICS = ("state", "joint_state", "wrench", "odom", "arm_cmd", "vehicle_cmd", "heartbeat",
-          "fault", "reset")  # fmt: skip
-_ALL = ("heartbeat", "fault", "reset")
-SUBSCRIPTIONS: dict[str, tuple[str, ...]] = {
-    "plant": ("arm_cmd", "vehicle_cmd") + _ALL,
-    "arm": ("state", "joint_state", "wrench", "odom") + _ALL,
-    "vehicle": ("state", "joint_state", "wrench", "odom") + _ALL,
-    "tool": TOPICS,
-}
+__all__ = ["Transport", "UdpTransport", "ZenohTransport", "MemoryBus", "make_transport"]
 
 
 class Transport(Protocol):

@@ -6,7 +6,7 @@ On top of the frames' HMAC (:mod:`uvms.runtime.auth`), where Zenoh is the transp
   certificate signed by the run's CA (``mTLS``); a peer without one is not connected at all.
 - **Access control** (``access_control``, default deny): a node's certificate names its role
   (CN ``uvms-NODE``); each topic may be published only by its publishers and subscribed only
-  by its subscribers (:data:`PUBLISHERS`, :data:`uvms.runtime.transport.SUBSCRIPTIONS`), so a
+  by its subscribers (:data:`PUBLISHERS`, :data:`uvms.runtime.topics.SUBSCRIPTIONS`), so a
   vehicle's certificate cannot put ``arm_cmd`` and the tool's can put only ``reset``.
 
 :func:`write_tls` makes the material of a run in a folder with the ``openssl`` command: a CA
@@ -23,7 +23,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from uvms.runtime.transport import SUBSCRIPTIONS, TOPICS
+from uvms.runtime.topics import SUBSCRIPTIONS, TOPICS
 
 __all__ = ["PUBLISHERS", "ROLES", "write_tls", "tls_inserts", "openssl_available"]
 
