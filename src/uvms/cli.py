@@ -30,8 +30,7 @@ from uvms.scenarios import (
 )
 from uvms.usage import UsageError, load_scenario_arg, one_line
 
-# UsageError is re-exported: command modules of other packages may still import it from here
-__all__ = ["Progress", "UsageError", "build_parser", "main"]
+__all__ = ["Progress", "build_parser", "main"]
 
 _MCAP_HELP = "also write run.mcap and robot.urdf (Foxglove, PlotJuggler; docs/tutorials/mcap.md)"
 

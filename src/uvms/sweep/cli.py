@@ -30,13 +30,13 @@ def _command(args: argparse.Namespace) -> str:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from uvms.cli import UsageError
     from uvms.outputs import out_dir_arg
     from uvms.scenarios import load_scenario_with_overrides, scenario_to_toml
     from uvms.sweep.definition import SweepDefinition, parse_param
     from uvms.sweep.montecarlo import Spreads, parse_spread
     from uvms.sweep.runner import run_sweep
     from uvms.sweep.store import SweepMismatch
+    from uvms.usage import UsageError
 
     out_dir_arg(args.out)  # not "", not a file: before anything is loaded
     try:
