@@ -12,9 +12,9 @@ import tomllib
 
 import numpy as np
 import pytest
+from uvms.sim.hull_cleaning import SWEEP_CURRENTS, HullCleaning, claims, simulate_hull_cleaning
 
 from uvms.cli import main
-from uvms.sim.hull_cleaning import SWEEP_CURRENTS, HullCleaning, claims, simulate_hull_cleaning
 from uvms.suites.bluerov import CASES
 
 SHORT = ["--set", "duration_s=11.5"]

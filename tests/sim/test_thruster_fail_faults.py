@@ -9,11 +9,11 @@ import tomllib
 
 import numpy as np
 import pytest
+from uvms.sim.hull_cleaning import HullCleaning, simulate_hull_cleaning
 
 from uvms.cli import main
 from uvms.scenarios.load import scenario_from_dict
 from uvms.scenarios.schema import FaultSpec
-from uvms.sim.hull_cleaning import HullCleaning, simulate_hull_cleaning
 from uvms.suites.bluerov import UNTIL_END_S, _spec_toml, case_specs
 from uvms.usage import UsageError
 

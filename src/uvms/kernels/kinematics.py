@@ -53,7 +53,6 @@ __all__ = [
     "mat33",
     "put3",
     "put9",
-    "R_wv",
 ]
 
 _Z3 = (0.0,) * 3
@@ -131,13 +130,6 @@ def put9(a, m):
     """a[:9] = m (row-major)."""
     for i in range(9):
         a[i] = m[i]
-
-
-@kernel
-def R_wv(phi):
-    """Rotation of v into w for the heading phi (D.1), 9-tuple."""
-    sp, cp = math.sin(phi), math.cos(phi)
-    return (sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0)
 
 
 @kernel(inline=True)

@@ -59,13 +59,13 @@ from uvms.kernels import records
 from uvms.kernels.contact import contact, push_force, wrench_wrist
 from uvms.kernels.inject import thrusters_alive
 from uvms.kernels.jit import kernel
-from uvms.kernels.kinematics import R_wv as R_wv_of
 from uvms.kernels.kinematics import arm_pose, mat9, put3, put9, vec3
 from uvms.kernels.linalg import add, mv
 from uvms.kernels.nomad import nomad_step
 from uvms.kernels.orientation import wrap_angle
 from uvms.kernels.reaction import tau_e
 from uvms.kernels.records import codes
+from uvms.kernels.rotation import R_wv as R_wv_of
 from uvms.kernels.rov6 import pose_step, rk4_nu6
 from uvms.kernels.sensor import SensorState, sensor_init, sensor_step
 from uvms.kernels.thrusters import command_to_thrust, thrust_lag, thrust_wrench

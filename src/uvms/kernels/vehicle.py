@@ -52,15 +52,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from uvms.kernels import records
-from uvms.kernels.chain import rotation_log
 from uvms.kernels.inject import thrusters_alive
 from uvms.kernels.jit import kernel
-from uvms.kernels.kinematics import R_wv as R_heading
 from uvms.kernels.kinematics import mat9, mat33, vec3
 from uvms.kernels.linalg import add, dot, mm, mtm, mtv, mv, sub, tr
 from uvms.kernels.orientation import wrap_angle
 from uvms.kernels.pid import PidState, pid_step
 from uvms.kernels.reaction import tau_e
+from uvms.kernels.rotation import R_wv as R_heading
+from uvms.kernels.rotation import rotation_log
 from uvms.kernels.rov6 import restoring
 from uvms.kernels.thrusters import allocate, allocation_pinv, thrust_to_command
 from uvms.scenarios.schema import N_THRUSTERS

@@ -13,7 +13,7 @@ tau (3,) (v: N, N, N m) held over it:
    the added mass), and the added mass's
    inertia ``-M_A nu_dot`` with nu_dot the body acceleration of the last step (a lag of one
    step: stable while M_A is smaller than the rigid inertia, here at most 0.43 of it);
-   carried to w by R_wv (D.1, :func:`uvms.kernels.kinematics.R_wv`);
+   carried to w by R_wv (D.1, :func:`uvms.kernels.rotation.R_wv`);
 3. the weight's compensation (the buoyancy, :mod:`uvms.mujoco.model`), the pushes
    (:func:`uvms.kernels.contact.push_force`) and the ``[tool]``'s weight and buoyancy through
    ``xfrc_applied``; a push acts at the rigid tool point e, as in the internal plant (where
@@ -39,13 +39,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from uvms.control.ticks import entry, one
 from uvms.frames import Mounting
 from uvms.kernels import records
 from uvms.kernels.contact import contact, push_force
-from uvms.kernels.kinematics import R_wv, arm_pose, mat9, put3, vec3
+from uvms.kernels.jit import entry
+from uvms.kernels.kinematics import arm_pose, mat9, put3, vec3
 from uvms.kernels.linalg import mtv, mv
 from uvms.kernels.plant import sense, set_planar_pose
+from uvms.kernels.rotation import R_wv
 from uvms.kernels.rov6 import coriolis_times, damping_times
 from uvms.kernels.tool import tool_wrench
 from uvms.mujoco.model import CONTACT_SOLREF, GRAVITY, SERVO_DAMPING_RATIO, build_model
@@ -225,7 +226,7 @@ class MujocoPlant:
         self.joint_time_constant = float(s.arm.joint_time_constant_s)
         self._act = np.array([m.actuator_actadr[i] for i in range(self.n)])
         self.dt = float(d.dt)
-        self.rov = one(vehicle_model(RovSpec(
+        self.rov = records.one(vehicle_model(RovSpec(
             m=tuple(self.info.added), d_lin=s.rov.d_lin, d_quad=s.rov.d_quad)).record)  # fmt: skip
         self._buoyancy = self._buoyancy_wrenches()
         self._ft_body = int(m.site_bodyid[site["ft"]])
