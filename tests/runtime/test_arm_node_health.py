@@ -120,25 +120,43 @@ def test_the_plant_node_applies_the_scenarios_faults(cfg):
 @pytest.mark.parametrize("how", ["nan", "stale"])
 def test_bad_odometry_holds_the_arm_instead_of_stopping_it(setup, cfg, how):
     """A NaN pose made the arm's law diverge (a stop); stale odometry went unseen. Now the
-    force axes hold on the last good pose, and good odometry brings force control back."""
+    force axes hold (the kinematics on the last finite pose), as in the simulator: a NaN
+    velocity at once (arm_step_full), navigation older than vehicle.nav_stale_periods at the
+    vehicle tick that finds it so (the vehicle controller's verdict, nav_check, which
+    controller_tick reads), held until the next vehicle tick. The samples are live (noisy),
+    so the hold is the navigation's, not the force sensor's (sensor_health 0)."""
     node, plant = _node(make_setup(), cfg)
     s = node.setup
     js, odom = _inputs(s)
     n = s.n_arm
-    _tick(node, plant, js, odom, 0, np.zeros(6))
+    rng = np.random.default_rng(5)
+
+    def live(k):
+        w = rng.normal(0.0, [0.5, 0.5, 0.5, 0.02, 0.02, 0.02])
+        return WrenchStamped(w[:3], w[3:], 0, k, k * s.dt)
+
+    node.compute(0, js, (0, odom), (0, live(0)))
     k = n
     bad = Odometry(np.full(3, np.nan), np.full(3, np.nan), 0.0)
     if how == "stale":
         bad = Odometry(odom.eta, odom.eta_dot, 0.0)  # stamped at t = 0
-        k = 70 * n  # 0.49 s later: more than 3 vehicle periods
-        for j in range(n, k, n):  # (the joint states and wrenches go on)
-            _tick(node, plant, js, Odometry(odom.eta, odom.eta_dot, j * s.dt), j, np.zeros(6))
-    msg = WrenchStamped(np.zeros(3), np.zeros(3), 0, k, k * s.dt)
-    node.compute(k, js, (k, bad), (k, msg))
+        k = 4 * s.n_veh  # 0.56 s later, a vehicle tick: more than 3 vehicle periods
+        for j in range(n, k - n, n):  # (the joint states and wrenches go on)
+            node.compute(j, js, (j, Odometry(odom.eta, odom.eta_dot, j * s.dt)), (j, live(j)))
+        assert node.st[0]["hold"] == 0.0
+        # stale from 0.42 s on, but the verdict is the vehicle controller's, at its ticks
+        j = k - n
+        node.compute(j, js, (j, bad), (j, live(j)))
+        assert node.st[0]["hold"] == 0.0
+    node.compute(k, js, (k, bad), (k, live(k)))
     u = [m for h, m in plant.received() if h.type == MsgType.ARM_CMD][-1].velocity
     assert "ARM_TASK_VELOCITY" not in node.faults.active
     assert np.all(np.isfinite(u)) and node.st[0]["hold"] == 1.0
-    assert node.st[0]["fault"] == 0
+    assert node.st[0]["fault"] == 0 and node.st[0]["health"] == 0
+    if how == "stale":  # held between vehicle ticks, as the simulator holds st.veh.nav_invalid
+        j = k + n
+        node.compute(j, js, (j, Odometry(odom.eta, odom.eta_dot, j * s.dt)), (j, live(j)))
+        assert node.st[0]["hold"] == 1.0
 
 
 def test_the_vehicle_node_holds_on_bad_odometry_and_recovers(setup_1s, cfg):

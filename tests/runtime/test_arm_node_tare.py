@@ -84,7 +84,6 @@ def test_the_arm_node_tares_as_the_simulator_does(cfg, setups):
     node, w, u = _node_first_tick(tared, cfg, sim)
     np.testing.assert_allclose(node.st[0]["tare"], sim.arm.tare, rtol=0, atol=1e-9)
     np.testing.assert_allclose(node.st[0]["tare"], BIAS, rtol=0, atol=1e-9)  # free water
-    np.testing.assert_allclose(node.hold_st[0]["tare"], sim.arm.tare, rtol=0, atol=1e-9)
     # what the law sees now, and at another reading, is what the simulator's law sees
     kin = node.kin
     for reading in (w, w + np.array([0.0, 0.0, -20.0, 0.0, 0.1, 0.0])):
@@ -124,20 +123,21 @@ def test_a_reset_keeps_the_tare(cfg, setups):
 
 
 def test_the_tare_is_warmed_up_with_the_ticks_argument_types(cfg, setups, monkeypatch):
-    """``_warm_up`` loads the tare's entry with the argument types of the first tick's call,
-    so that call compiles nothing (recorded in this process: what numba types each call
-    with; test_warm_up.py checks the compiled signatures themselves)."""
+    """``_warm_up`` loads the tick's entry (which tares, ``arm_node_tick``) with the argument
+    types of the first tick's call, the tare's included, so that call compiles nothing
+    (recorded in this process: what numba types each call with; test_warm_up.py checks the
+    compiled signatures themselves)."""
     import numba
 
     tared, _ = setups
     sim, _ = _simulator_at_start(tared)
-    calls, tare_tick = [], ticks.tare_tick
+    calls, tick = [], ticks.arm_node_tick
 
     def recorded(*args):
         calls.append(tuple(numba.typeof(a) for a in args))
-        return tare_tick(*args)
+        return tick(*args)
 
-    monkeypatch.setattr(ticks, "tare_tick", recorded)
+    monkeypatch.setattr(ticks, "arm_node_tick", recorded)
     clock, bus = FakeClock(10**9), MemoryBus()
     node = ArmNode(cfg, tared, bus.transport("arm"), clock)  # warms up in __init__
     assert len(calls) == 1
@@ -147,9 +147,10 @@ def test_the_tare_is_warmed_up_with_the_ticks_argument_types(cfg, setups, monkey
     js = JointState(np.array(ps.q_meas), np.array(ps.q_dot))
     odom = Odometry(np.array(ps.eta_meas), np.array(ps.eta_dot_meas), 0.0)
     node.compute(0, js, (0, odom), (0, WrenchStamped(w[:3], w[3:], 0, 0, 0.0)))
+    assert not node.tare_due  # the first tick tared
     node.compute(1, js, (0, odom), (0, WrenchStamped(w[:3], w[3:], 1, 0, 0.0)))
-    assert len(calls) == 2  # the tick's tare, once
-    assert calls[1] == calls[0]
+    assert len(calls) == 3  # one call a tick
+    assert calls[1] == calls[0] and calls[2] == calls[0]
 
 
 def test_a_bad_first_sample_is_not_taken_for_the_tare(cfg, setups):

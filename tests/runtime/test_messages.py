@@ -17,6 +17,7 @@ from uvms.runtime.messages import (
     MAX_DATAGRAM,
     MAX_FRAMES,
     BodyVelocityCommand,
+    ContactReference,
     Decoder,
     Encoder,
     Fault,
@@ -30,6 +31,7 @@ from uvms.runtime.messages import (
 
 KEY = os.urandom(32)
 S = 0x1122334455667788
+I3 = np.eye(3)
 
 
 def enc_(node, instance=None):
@@ -49,6 +51,8 @@ MSGS = [
     Heartbeat(Heartbeat.RUNNING),
     Fault("ARM_CMD_TIMEOUT", True, "no arm command for 4 periods"),
     FaultReset("ARM_CMD_LATCHED"),
+    ContactReference(3, np.array([0.7, -0.1, 0.03]), np.array([-0.93, -0.34, 0.14]),
+                     np.linspace(-1, 1, 9)),  # fmt: skip
 ]
 
 
@@ -91,6 +95,9 @@ def test_each_defect_is_dropped_and_counted():
             _reframe(good, lambda b: b.__setitem__(3, 99) or b),  # unknown type
             good + b"\0",  # trailing byte
             enc.encode(JointVelocityCommand(np.array([np.nan] * 6)), 14, 0),  # NaN command
+            # a contact reference with a NaN normal, or a contact state that does not exist
+            enc.encode(ContactReference(3, I3[0], np.array([np.nan, 0, 0]), I3.ravel()), 21, 0),
+            enc.encode(ContactReference(5, I3[0], I3[0], I3.ravel()), 28, 0),
         ],
         "wrong_version": _reframe(good, lambda b: b.__setitem__(2, 1) or b),
         "unauthenticated": [
@@ -172,3 +179,13 @@ def test_a_datagram_of_several_frames_comes_apart_in_order_or_is_refused_whole()
     many = b"".join(enc.encode(Heartbeat(1), 43, 8) for _ in range(MAX_FRAMES + 1))
     assert dec.decode_all(many) == [] and dec.drops["oversized"] == 1
     assert dec.accepted == 3
+
+
+def test_the_contact_reference_is_the_coordinations_fields_in_one_frame():
+    """121 bytes of payload: the state (u8), x_ref, normal and R_ref (15 f64), as
+    docs/runtime.md lays them out; in free motion (state 0) it does not hold the vehicle."""
+    m = MSGS[-1]
+    body = m.payload()
+    assert len(body) == 1 + 15 * 8
+    assert struct.unpack("<B15d", body) == (3, *m.x_ref, *m.normal, *m.R_ref)
+    assert m.active and not ContactReference(0, m.x_ref, m.normal, m.R_ref).active

@@ -1,12 +1,11 @@
-"""The command watchdog's tick rules and the force-sample check."""
+"""The command watchdog's tick rules (the force samples' health is the kernels':
+tests/runtime/test_arm_node.py)."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from uvms.runtime.watchdog import CommandWatchdog, check_force
+from uvms.runtime.watchdog import CommandWatchdog
 
 P = 7  # period in ticks
 
@@ -71,14 +70,3 @@ def test_without_latch_it_never_latches():
     wd.output(4 * P)
     out, ch = wd.output(1000 * P)
     assert ch == [] and not wd.latched and not out.any()
-
-
-def test_check_force_names_the_cause():
-    lim = np.array([20.0, 20.0, 20.0, math.inf, math.inf, math.inf])
-    ok = np.array([0.0, 0.0, -10.0, 0.1, 0.0, 0.0])
-    assert check_force(ok, 0, lim, 0, 21) is None
-    assert check_force(ok, 0, lim, 21, 21) is None
-    assert check_force(ok, 0, lim, 22, 21) == "FORCE_STALE"
-    assert check_force(np.r_[ok[:2], np.nan, ok[3:]], 0, lim, 0, 21) == "FORCE_NAN"
-    assert check_force(np.r_[ok[:2], -20.0, ok[3:]], 0, lim, 0, 21) == "FORCE_SATURATED"
-    assert check_force(ok, 0b1, lim, 0, 21) == "FORCE_SATURATED"  # the driver's flag

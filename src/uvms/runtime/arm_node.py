@@ -1,36 +1,46 @@
 """The arm node: the arm law every arm period (7 ms), on the plant's state, sending joint
-velocity commands. It runs the kernels the simulator runs (:func:`uvms.kernels.arm.arm_step`
-through :mod:`uvms.control.ticks`: one compiled call for the sample's health, the reference
-and the kinematics, one for the law), on the same parameter record, with its state held by
-the node.
+velocity commands. Each tick is one compiled call, :func:`uvms.control.ticks.arm_node_tick`:
+the arm part of the simulator's :func:`uvms.kernels.loop.controller_tick`, kernel for kernel
+and in its order, on the same parameter record, with the states held by the node (ArmState,
+ContactState, and a VehicleState for the navigation verdict). So every decision on the
+measurements is the kernels':
 
-Force samples are checked first (:func:`uvms.runtime.watchdog.check_force`): a sample that is
-not finite, at the sensor's limit, or older than ``force_stale_periods`` periods (relative to
-the joint state) raises FORCE_NAN, FORCE_SATURATED or FORCE_STALE and switches to a second
-law whose selection is all-position (``dataclasses.replace`` on the ArmSpec, its own state):
-the force axes then hold the tool point where it was when the fault came (gains of the
-position axes), the other axes keep following the task. The position integrators are carried
-over both ways (bumpless). After ``force_recover_periods`` good samples in a row the faults
-clear and force control resumes. The sample's age is that of the sample itself (its
-timestamp in WrenchStamped), and every tick the health kernel
-(:func:`uvms.kernels.health.arm_health`, as in the simulator) judges its counter, timestamp
-and flags: a hold longer than ``arm.sensor_hold_s`` is escalated to a protective stop
-(ARM_SENSOR_STALE, ARM_SENSOR_FROZEN, ARM_SENSOR_SATURATED; non-finite frames to ARM_SENSOR
-after ``arm.sensor_max_bad_frames``), and the force limit applies to every trusted channel
-while held too.
+- the sample's health (:func:`uvms.kernels.health.arm_health`): stale (older than
+  ``arm.sensor_stale_periods`` periods, by its own timestamp), frozen, saturated (for more
+  than ``arm.sensor_saturated_samples`` ticks), not finite, a time gap; the hold it puts the
+  force axes in (``ArmState.hold``: the force PID not stepped, its integrator frozen, no force
+  feed-forward, :func:`uvms.kernels.arm.hybrid_law`), its end after
+  ``arm.sensor_recover_samples`` good new samples, its escalation to a protective stop after
+  ``arm.sensor_hold_s``;
+- the frame gate, the force limit on the trusted channels and the latch
+  (:func:`uvms.kernels.arm.arm_step_full`);
+- the navigation: the force axes hold while the vehicle controller's kernels
+  (:func:`uvms.kernels.vehicle.nav_check`, ``vehicle_step``) find the navigation invalid at a
+  vehicle tick, as ``controller_tick`` reads ``st.veh.nav_invalid``;
+- the contact coordination (``arm.coordination = "contact"``, docs/contact.md):
+  :func:`uvms.kernels.contact_state.coordinate` each tick on the node's ContactState; its
+  reference for the vehicle goes out each tick as a
+  :class:`~uvms.runtime.messages.ContactReference`.
 
-A fault of the law (:class:`uvms.faults.Fault`, latched: u is zero) is raised as
-``ARM_<NAME>`` (e.g. ARM_FORCE_LIMIT, ARM_COND_STOP) with the text of
-:func:`uvms.faults.message`. An authenticated reset (FaultReset, code "" or that code) clears
-it once its cause is gone: the law is run once, on a fresh state, on the newest state
-received; if it stops again the fault stays (RESET_REFUSED noted), else the law goes on from
-that fresh state (integrators zero) and the plant ramps its first command in.
+What the node adds is transport only: the flags of WrenchStamped unpacked per channel; a
+sample's or a pose's time that the message does not carry taken as the message's tick; a pose
+that is not finite replaced, for the kinematics only, by the last finite one (the verdict on
+it is the kernels'); a command that is not finite never sent (ARM_NONFINITE).
 
-With ``tool.tare_at_start`` the sensor is tared as the simulator tares it
-(:func:`uvms.kernels.loop.start_controllers`): on the first computed state whose force
-sample passes the checks (at t = 0 when it is good), before the first law call, the reading
-less the tool's wrench at the wrist orientation then is the offset (``ticks.tare_tick``),
-in both laws' states and kept across a reset; later ticks do no more work for it.
+What the kernels decide is reported: a hold as FORCE_NAN, FORCE_STALE, FORCE_FROZEN or
+FORCE_SATURATED (the health kernel's reason, :data:`HOLD_CODES`; cleared when the hold
+ends), a time gap noted as TIME_GAP, and a latched fault of the law
+(:class:`uvms.faults.Fault`, u zero) as ``ARM_<NAME>`` (e.g. ARM_FORCE_LIMIT,
+ARM_SENSOR_STALE, ARM_NO_CONTACT) with the text of :func:`uvms.faults.message`. An
+authenticated reset (FaultReset, code "" or that code) clears it once its cause is gone: the
+tick is run once on fresh states (the arm's, its tare kept; the contact coordination started
+anew) on the newest state received; if it stops again the fault stays (RESET_REFUSED noted),
+else the node goes on from those fresh states and the plant ramps its first command in.
+
+The controllers' start (:func:`uvms.kernels.loop.start_controllers`) is taken in the first
+tick: with ``tool.tare_at_start`` on the first sample the health kernel finds good (t = 0
+unless that sample is bad), the tare at the pose then (:func:`uvms.kernels.tool.tare`), then
+the contact coordination's start; later ticks do no more work for it.
 
 A JointState with its io_fault flag (the plant's arm driver failed, ARM_IO_FAULT) is not
 computed on: the node sends zero and logs a row with zero command.
@@ -39,7 +49,6 @@ computed on: the node sends zero and logs a row with zero command.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 
@@ -47,35 +56,32 @@ from uvms.control import ticks
 from uvms.faults import Fault, message
 from uvms.kernels import records
 from uvms.kernels.arm import init_arm_state
+from uvms.kernels.contact_state import init_contact_state
 from uvms.kernels.kinematics import Kinematics
+from uvms.kernels.vehicle import init_vehicle_state
 from uvms.runtime.controller_node import ControllerNode
-from uvms.runtime.messages import JointVelocityCommand
+from uvms.runtime.faults import FAULT_CODES
+from uvms.runtime.messages import ContactReference, JointVelocityCommand
 from uvms.runtime.recorder import RowWriter
-from uvms.runtime.watchdog import check_force
-from uvms.scenarios.schema import Gains
 
-__all__ = ["ArmNode", "ARM_COLUMNS", "hold_spec"]
+__all__ = ["ArmNode", "ARM_COLUMNS", "HOLD_CODES"]
 
 ARM_COLUMNS = (
     "tick", "ee_ref_x", "ee_ref_y", "ee_ref_z", "force_ref_z", "ep_x", "ep_y", "ep_z", "ef_z",
     "ori_err", "u1", "u2", "u3", "u4", "u5", "u6", "dls_active", "arm_limited", "force_hold",
+    "sensor_health", "wrench_held", "arm_cond", "speed_scale", "qdd_limited", "contact_state",
+    "normal_est_x", "normal_est_y", "normal_est_z", "normal_est_std", "surface_curvature",
 )  # fmt: skip
 
-
-def hold_spec(spec):
-    """The ArmSpec with every axis position-controlled: the force axes get the largest gains
-    of the position axes (kp, ki, kd each)."""
-    sel = np.array(spec.selection) > 0.5
-    g = spec.position
-    pos = ~sel
-
-    def fill(v):  # noqa: E306
-        v = np.array(v, dtype=float)
-        v[sel] = max(v[pos]) if pos.any() else 0.0
-        return tuple(v)
-
-    return replace(spec, selection=(0.0, 0.0, 0.0),
-                   position=Gains(fill(g.kp), fill(g.ki), fill(g.kd)))  # fmt: skip
+# the runtime's name of a hold, by the health kernel's reason (ArmState.health)
+HOLD_CODES = {
+    int(Fault.SENSOR): "FORCE_NAN",
+    int(Fault.SENSOR_STALE): "FORCE_STALE",
+    int(Fault.SENSOR_FROZEN): "FORCE_FROZEN",
+    int(Fault.SENSOR_SATURATED): "FORCE_SATURATED",
+}
+_GAP = int(Fault.TIME_GAP)
+_CONTACT = "contact"
 
 
 class ArmNode(ControllerNode):
@@ -87,83 +93,70 @@ class ArmNode(ControllerNode):
         s = setup.scenario
         n = setup.arm.n
         self.p = ticks.one(setup.params.p)  # the run's parameters, as the simulator's
-        self.hold_p = self.p.copy()
-        self.hold_p[0]["arm"] = records.record(hold_spec(s.arm))
-        self.st = ticks.one(init_arm_state(n))  # the law's state (force control)
-        self.hold_st = ticks.one(init_arm_state(n))  # the all-position law's state
+        self.st = ticks.one(init_arm_state(n))  # the law's state
+        self.con = ticks.one(init_contact_state())  # the contact coordination's
+        self.vst = ticks.one(init_vehicle_state(s.vehicle.hysteresis))  # the nav verdict's
         self.kin = ticks.one(records.record(Kinematics()))  # this tick's kinematics
         self.ref = np.zeros(ticks.REF_SIZE)
         self.res = np.zeros(ticks.ARM_OUT_SIZE)
+        self.ref_named = ticks.named(self.ref, ticks.REF)  # views: fields by name
+        self.res_named = ticks.named(self.res, ticks.ARM_OUT)
         self.R_wr_out = np.zeros(9)
-        self.zero_w = np.zeros(6)
-        self.zero3 = np.zeros(3)
-        self.surface_frame = setup.surface is not None and s.arm.frame == "surface"
-        self.force_axes = np.array(s.arm.selection) > 0.5
-        self.sat_limits = [math.inf if v == 0 else float(v) for v in s.sensor.saturation]
-        self.sat_flags = np.zeros(6)
-        self.eta_good = np.asarray(setup.eta0, dtype=float)
-        self.holding = False
-        self.good_streak = 0
-        self.x_hold_w = None
-        self.R_wr = None
+        self.sat = np.zeros(6)
+        self.contact = s.arm.coordination == _CONTACT
+        self.eta_pose = np.asarray(setup.eta0, dtype=float)  # the last finite pose
+        self.last_veh_tick = -1
+        self.start_due = True  # the controllers' start, in the first tick that can take it
+        self.tare_due = bool(s.tool.tare_at_start)  # ... on a good sample
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", ARM_COLUMNS)
         self.u = np.zeros(n)
-        self.last_in = None  # the newest law inputs (for the check of a reset)
-        self.tare_due = bool(s.tool.tare_at_start)  # tare on the first good sample
-        self._warm = (self.st.copy(), self.kin.copy(), self.ref.copy(), self.res.copy(),
-                      self.R_wr_out.copy())  # scratch for prewarm  # fmt: skip
+        self.last_in = None  # the newest tick's inputs (for prewarm and the check of a reset)
+        self._warm = (self.st.copy(), self.con.copy(), self.vst.copy(), self.kin.copy(),
+                      self.ref.copy(), self.res.copy(), self.R_wr_out.copy())  # fmt: skip
         self._warm_up()
 
+    @property
+    def holding(self) -> bool:
+        """Whether the force axes hold (the health kernel's ``ArmState.hold``)."""
+        return bool(self.st[0]["hold"])
+
+    def _tick(self, states, inputs, veh_tick, start_due, tare_due) -> bool:
+        """:func:`uvms.control.ticks.arm_node_tick` on ``states`` (arm, contact, vehicle,
+        kinematics, ref, out, R_wr) with ``inputs`` (as :attr:`last_in` holds them)."""
+        st, con, vst, kin, ref, res, R_wr = states
+        _, t, q, eta, eta_meas, eta_dot, nav_t, w, sat, count, t_sample = inputs
+        return ticks.arm_node_tick(st, con, vst, self.p, kin, q, eta, eta_meas, eta_dot, nav_t,
+                                   w, sat, count, t_sample, t, veh_tick, start_due, tare_due,
+                                   ref, res, R_wr)  # fmt: skip
+
     def _warm_up(self) -> None:
-        """Load the compiled entry points now (from numba's cache, tens of ms each the first
-        time), on scratch copies, so the first tick of the run does not wait for them."""
-        st, kin, q = self.st.copy(), self.kin.copy(), np.ascontiguousarray(self.setup.q0)
-        ticks.reference_at(self.p, 0.0, self.ref.copy())
-        ticks.kinematics(kin, self.p, q, np.zeros(3))
-        ticks.arm_tick(st, self.p, kin, q, np.zeros(3), np.zeros(6), self.ref.copy(),
-                       np.zeros(3), False, self.res.copy(), self.R_wr_out.copy())  # fmt: skip
-        ticks.arm_inputs(st, self.p, kin, q, np.zeros(3), np.zeros(6), np.zeros(6), 0.0, 0.0,
-                         0.0, self.ref.copy())  # fmt: skip
-        ticks.tare_tick(st, self.p, kin, np.zeros(6))
+        """Load the compiled entry point now (from numba's cache, tens of ms the first time),
+        on scratch copies and with the argument types of a tick, so that the first tick of
+        the run does not wait for it."""
+        q, z3 = np.ascontiguousarray(self.setup.q0, dtype=float), np.zeros(3)
+        inputs = (0, 0.0, q, z3, z3.copy(), z3.copy(), 0.0, np.zeros(6), np.zeros(6), 0.0, 0.0)
+        self._tick(self._scratch(), inputs, True, True, True)
+
+    def _scratch(self) -> tuple:
+        """Scratch copies of the node's states (the prewarm's; nothing of the run changes)."""
+        ws = self._warm
+        for a, b in zip(ws, (self.st, self.con, self.vst, self.kin, self.ref, self.res,
+                             self.R_wr_out), strict=True):  # fmt: skip
+            a[:] = b
+        return ws
 
     def prewarm(self) -> None:
-        """The tick's kernels once on scratch copies of the state and the newest inputs, just
+        """The tick's kernels once on scratch copies of the states and the newest inputs, just
         before the next state is due: after a period asleep while other processes ran, the
         code and data are out of the caches, and the real tick would pay for it (measured
         in one process: compute p50 14 us hot, 45 us after a 7 ms sleep, 28 us after the
         sleep and this)."""
         if self.last_in is None:
             return
-        k, q, eta, eta_dot, w, normal, has_normal = self.last_in
-        ws = self._warm
-        ws[0][:] = self.st
-        ws[1][:] = self.kin
+        k, *rest = self.last_in
         t_next = (k + self.setup.n_arm) * self.setup.dt
-        ticks.arm_inputs(ws[0], self.p, ws[1], q, eta, w, self.sat_flags, 0.0, t_next, t_next,
-                         ws[2])  # fmt: skip
-        check_force(w.tolist(), 0, self.sat_limits, 0, 1)
-        ticks.arm_tick(ws[0], self.p, ws[1], q, eta_dot, w, ws[2], normal, has_normal, ws[3],
-                       ws[4])  # fmt: skip
-
-    def _tare(self, w: np.ndarray) -> None:
-        """The sensor's offset at this tick's pose (the reading w (6,) in p, N and N m, less
-        the tool's wrench), as the simulator takes it at t = 0, into both laws' states."""
-        ticks.tare_tick(self.st, self.p, self.kin, w)
-        self.hold_st[0]["tare"] = self.st[0]["tare"]
-        self.tare_due = False
-
-    def _switch(self, to_hold: bool) -> None:
-        """Carry the position integrators between the two laws' states (bumpless)."""
-        a, b = (self.st, self.hold_st) if to_hold else (self.hold_st, self.st)
-        ia, ib = a[0]["pid_x"]["integral"], b[0]["pid_x"]["integral"]
-        keep = ~self.force_axes if not to_hold else np.ones(3, dtype=bool)
-        integral = np.array(ib)
-        integral[keep] = ia[keep]
-        if to_hold:
-            integral[self.force_axes] = 0.0
-        b[0]["pid_x"]["integral"] = integral
-        b[0]["pid_x"]["started"] = 0.0  # no derivative kick on the first step
-        self.holding = to_hold
+        rest[0] = rest[-1] = t_next  # the tick's time, a fresh sample's
+        self._tick(self._scratch(), (k, *rest), False, False, False)
 
     def on_reset(self, msg) -> None:
         fault = Fault(int(self.st[0]["fault"]))
@@ -173,20 +166,18 @@ class ArmNode(ControllerNode):
         now = self.clock.now_ns()
         fresh = ticks.one(init_arm_state(self.setup.arm.n))
         fresh[0]["tare"] = self.st[0]["tare"]  # the sensor's offset stays
-        k, q, eta, eta_dot, w, normal, has_normal = self.last_in
-        kin, ref = self.kin.copy(), self.ref.copy()
-        ticks.reference_at(self.p, k * self.setup.dt, ref)
-        ticks.kinematics(kin, self.p, q, eta)
-        trial = fresh.copy()
-        ticks.arm_tick(trial, self.p, kin, q, eta_dot, w, ref, normal, has_normal,
-                       self.res.copy(), self.R_wr_out.copy())  # fmt: skip
-        again = Fault(int(trial[0]["fault"]))
+        fresh_con = ticks.one(init_contact_state())
+        trial = (fresh.copy(), fresh_con.copy(), self.vst.copy(), self.kin.copy(),
+                 self.ref.copy(), self.res.copy(), self.R_wr_out.copy())  # fmt: skip
+        self._tick(trial, self.last_in, False, True, False)
+        again = Fault(int(trial[0][0]["fault"]))
         if again:
-            why = message(again, self.t_s, float(trial[0]["fault_value"]),
+            why = message(again, self.t_s, float(trial[0][0]["fault_value"]),
                           arm=self.setup.scenario.arm)  # fmt: skip
             self.faults.note("RESET_REFUSED", f"{code} stays: {why}", self.t_s, now)
             return
-        self.st = fresh
+        self.st, self.con = fresh, fresh_con
+        self.start_due = True  # the contact coordination starts again at the next state
         self.faults.clear(code, "reset: the cause is gone", self.t_s, now)
 
     def compute(self, k: int, js, odom, wrench) -> None:
@@ -198,102 +189,90 @@ class ArmNode(ControllerNode):
                 self.rows.set("u1", self.u)
                 self.rows.commit()
             return
-        t0 = self.compute_stats.start()  # the tick's compute: reference, checks and law
-        s, st = self.setup.scenario, self.setup
+        t0 = self.compute_stats.start()  # the tick's compute: the one call of the kernels
+        st = self.setup
         t = k * st.dt
-        now = self.clock.now_ns()
         q = np.ascontiguousarray(js.position, dtype=float)
-        eta = np.ascontiguousarray(odom[1].eta, dtype=float)
-        eta_dot = np.ascontiguousarray(odom[1].eta_dot, dtype=float)
-        t_nav = odom[1].t_nav if math.isfinite(odom[1].t_nav) else odom[0] * st.dt
-        v = s.vehicle
-        # checks on lists: plain Python is quicker than NumPy on 3 or 6 numbers
-        if all(map(math.isfinite, eta.tolist())) \
-                and t - t_nav <= v.nav_stale_periods * v.period_s + 1e-9:  # fmt: skip
-            self.eta_good = eta
-        else:  # invalid navigation: the last good pose; a NaN eta_dot makes the law hold
-            eta, eta_dot = self.eta_good, np.full(3, np.nan)
-        w = np.ascontiguousarray(wrench[1].wrench, dtype=float)
-        wl, bits = w.tolist(), wrench[1].saturated
-        t_sample = wrench[1].t_sample  # the sample's own time (the message's tick if unknown)
-        t_sample = t_sample if math.isfinite(t_sample) else wrench[0] * st.dt
-        sat = self.sat_flags
-        sat[:] = [float((bits >> i) & 1 or abs(wl[i]) >= lim)
-                  for i, lim in enumerate(self.sat_limits)]  # fmt: skip
-        # the sample's health (uvms.kernels.health: hold, escalation, trusted channels), the
-        # task and force references at t, the poses and Jacobians (once this tick)
-        ref = self.ref
-        ticks.arm_inputs(self.st, self.p, self.kin, q, eta, w, sat, float(wrench[1].count),
-                         t_sample, t, ref)  # fmt: skip
-        if self.st[0]["health"] == int(Fault.TIME_GAP):  # not one long step (health kernel)
-            self.faults.note("TIME_GAP", "more than arm.max_gap_periods since the last state: "
-                             "derivatives restarted, force axes held", t, now)  # fmt: skip
-        self.hold_st[0]["trusted"] = self.st[0]["trusted"]
-        f_d = float(ref[18])
-        age = k - round(t_sample / st.dt)  # ticks since the sample was taken
-        bad = check_force(wl, bits, self.sat_limits, age,
-                          self.cfg.force_stale_periods * st.n_arm)  # fmt: skip
-        if self.tare_due and bad is None:  # once: the start's tare (module docstring)
-            self._tare(w)
-        if bad is not None:
-            self.good_streak = 0
-            self.faults.raise_(bad, "force axes hold position", t, now)
-            if not self.holding:
-                self.x_hold_w = np.array(self.kin[0]["x_e_w"])  # the rigid tool point now
-                self._switch(True)
-        elif self.holding:
-            self.good_streak += 1
-            if self.good_streak >= self.cfg.force_recover_periods:
-                for code in ("FORCE_NAN", "FORCE_SATURATED", "FORCE_STALE"):
-                    self.faults.clear(code, "force samples good again", t, now)
-                self._switch(False)
-        normal, has_normal = self.zero3, False
-        if self.surface_frame:  # the surface's outward normal near the rigid tool point
-            surface, x_rigid = self.setup.surface, np.array(self.kin[0]["x_e_w"])
-            normal, has_normal = surface.normal(surface.closest_point(x_rigid)), True
-        if self.holding:  # the force axes of r hold the point where the fault came
-            R = self.R_wr if self.R_wr is not None else np.eye(3)
-            sigma = np.diag(self.force_axes.astype(float))
-            x_ref = ref[0:3].copy()
-            ref[0:3] = x_ref + R @ sigma @ R.T @ (self.x_hold_w - x_ref)
-            ref[18] = ref[19] = 0.0
-            law_st, law_p, w_law = self.hold_st, self.hold_p, w  # (the limit sees w)
-        else:
-            law_st, law_p, w_law = self.st, self.p, w
-        ticks.arm_tick(law_st, law_p, self.kin, q, eta_dot, w_law, ref, normal, has_normal,
-                       self.res, self.R_wr_out)  # fmt: skip
-        u = law_st[0]["u"].copy()
+        nav, ws = odom[1], wrench[1]
+        eta_meas = np.ascontiguousarray(nav.eta, dtype=float)
+        eta_dot = np.ascontiguousarray(nav.eta_dot, dtype=float)
+        # transport: a time the message does not carry is its tick's; the kinematics need a
+        # finite pose (whether the navigation is valid is the kernels' verdict, on eta_meas)
+        t_nav = nav.t_nav if math.isfinite(nav.t_nav) else odom[0] * st.dt
+        if all(map(math.isfinite, eta_meas.tolist())):  # plain Python: quicker on 3 floats
+            self.eta_pose = eta_meas
+        w = np.ascontiguousarray(ws.wrench, dtype=float)
+        t_sample = ws.t_sample if math.isfinite(ws.t_sample) else wrench[0] * st.dt
+        bits = ws.saturated
+        sat = self.sat
+        sat[:] = [float((bits >> i) & 1) for i in range(6)]  # the sensor's flags per channel
+        veh_tick = self.last_veh_tick < 0 or k // st.n_veh > self.last_veh_tick // st.n_veh
+        inputs = (k, t, q, self.eta_pose, eta_meas, eta_dot, t_nav, w, sat, float(ws.count),
+                  t_sample)  # fmt: skip
+        states = (self.st, self.con, self.vst, self.kin, self.ref, self.res, self.R_wr_out)
+        if self._tick(states, inputs, veh_tick, self.start_due, self.tare_due):
+            self.start_due = self.tare_due = False
+        if veh_tick:
+            self.last_veh_tick = k
+        a = self.st[0]
+        u = a["u"].copy()
         self.compute_stats.stop(t0)
-        if not self.holding:  # fresh arrays each tick: kept by reference, no copy
-            self.last_in = (k, q, eta, eta_dot, w, normal, has_normal)
-        res = self.res
-        self.R_wr = self.R_wr_out.reshape(3, 3).copy()
-        code, f_st = int(law_st[0]["fault"]), law_st
-        if not code and self.st[0]["fault"]:  # the health check escalated a hold
-            code, f_st = int(self.st[0]["fault"]), self.st
-            u = np.zeros_like(u)
-        if code:  # the law's latched stop (force limit, sensor, singularity): u is zero
-            fault = Fault(code)
-            text = message(fault, t, float(f_st[0]["fault_value"]), arm=s.arm)
-            self.faults.raise_(f"ARM_{fault.name}", text, t, now)
+        self.last_in = (*inputs[:8], sat.copy(), *inputs[9:])  # fresh arrays but sat's
+        now = self.clock.now_ns()
+        self._report(a, t, now)
         if all(map(math.isfinite, u.tolist())):
             self.u = u
             self.send(JointVelocityCommand(u), k)
         else:  # never send it: the plant's watchdog stops the arm
             self.faults.raise_("ARM_NONFINITE", "the arm law gave a non-finite command", t, now)
+        c = self.con[0]
+        if self.contact:  # the coordination's reference, for the vehicle's (4.48)
+            self.send(ContactReference(int(c["state"]), c["x_ref"], c["est"]["n"],
+                                       c["R_ref"]), k)  # fmt: skip
         if self.rows is not None:
-            R = self.rows
-            R.set("tick", k)
-            R.set("ee_ref_x", ref[0:3])
-            R.set("force_ref_z", -f_d)
-            R.set("ep_x", res[0:3])
-            R.set("ef_z", res[3] if not self.holding else np.nan)
-            R.set("ori_err", res[4])
-            R.set("u1", u)
-            R.set("dls_active", res[5])
-            R.set("arm_limited", res[6])
-            R.set("force_hold", float(self.holding))
-            R.commit()
+            self._row(k, a, c, u)
+
+    def _report(self, a, t: float, now: int) -> None:
+        """The kernels' decisions of this tick as the runtime's faults (module docstring)."""
+        health = int(a["health"])
+        if health == _GAP:
+            self.faults.note("TIME_GAP", "more than arm.max_gap_periods since the last state: "
+                             "derivatives restarted, force axes held", t, now)  # fmt: skip
+        if a["hold"]:
+            code = HOLD_CODES.get(health)
+            if code is not None:
+                self.faults.raise_(code, FAULT_CODES[code], t, now)
+        else:
+            for code in HOLD_CODES.values():
+                self.faults.clear(code, "force samples good again: the hold ended", t, now)
+        if a["fault"]:  # the law's latched stop (force limit, sensor, singularity): u is zero
+            fault = Fault(int(a["fault"]))
+            text = message(fault, t, float(a["fault_value"]), arm=self.setup.scenario.arm)
+            self.faults.raise_(f"ARM_{fault.name}", text, t, now)
+
+    def _row(self, k: int, a, c, u) -> None:
+        """This tick's row: the log's columns the arm computes, by name (loop.log_row's)."""
+        R, ref, res = self.rows, self.ref_named, self.res_named
+        R.set("tick", k)
+        R.set("ee_ref_x", ref["x_w"])
+        R.set("force_ref_z", -ref["f_d"])
+        R.set("ep_x", res["e_x_r"])
+        R.set("ef_z", res["e_f_z"])
+        R.set("ori_err", res["ori_err"])
+        R.set("u1", u)
+        R.set("dls_active", res["dls"])
+        R.set("arm_limited", res["limited"])
+        R.set("arm_cond", res["cond"])
+        R.set("speed_scale", res["speed_scale"])
+        R.set("force_hold", a["hold"])
+        R.set("sensor_health", a["health"])
+        R.set("wrench_held", a["held"])
+        R.set("qdd_limited", a["qdd_limited"])
+        R.set("contact_state", c["state"])
+        R.set("normal_est_x", c["est"]["n"])
+        R.set("normal_est_std", c["est"]["ang_std"])
+        R.set("surface_curvature", c["est"]["kappa"])
+        R.commit()
 
     def close_rows(self) -> None:
         if self.rows is not None:

@@ -44,8 +44,9 @@ class RuntimeConfig:
     hold_periods, latch_periods: arm-command watchdog (hold up to 3, ramp from the 4th,
     latch from the 20th). ramp_periods: length of the ramp to zero (and of the ramp-in
     after a reset). peer_periods: silence
-    after which a peer is lost. force_stale_periods, force_recover_periods: force-sample
-    checks. wait_peers_s: how long a node waits for the others at start. max_lag_s: the
+    after which a peer is lost (the force samples' health is the scenario's, ``arm.sensor_*``,
+    judged by the health kernel). wait_peers_s: how long a node waits for the others at
+    start. max_lag_s: the
     plant re-phases when it falls further behind than this. wake_s: the plant's sleep.
     nice: the scheduling priority each node asks for (-20 .. 19; lower runs first, as a
     real-time node should on a shared machine); where the system refuses it, the node runs
@@ -75,8 +76,6 @@ class RuntimeConfig:
     latch_periods: int = 20
     ramp_periods: int = 1
     peer_periods: int = 3
-    force_stale_periods: int = 3
-    force_recover_periods: int = 3
     wait_peers_s: float = 60.0
     max_lag_s: float = 0.05
     wake_s: float = 0.001

@@ -18,9 +18,15 @@ FAULT_CODES = {
     "ARM_CMD_TIMEOUT": "no arm command for more than 3 arm periods: joint velocities ramp to 0",
     "ARM_CMD_LATCHED": "no arm command for 20 periods: arm stopped until an explicit reset",
     "VEH_CMD_TIMEOUT": "no vehicle command for more than 3 periods: the Nomad is stopped",
-    "FORCE_STALE": "force sample older than 3 arm periods: force axes hold position",
-    "FORCE_NAN": "force sample not finite: force axes hold position",
-    "FORCE_SATURATED": "force sample at the sensor's limit: force axes hold position",
+    # the health kernel's hold (uvms.kernels.health, docs/safety.md), by its reason: the force
+    # axes stand still (the force integrator frozen) until arm.sensor_recover_samples good ones
+    "FORCE_STALE": "force sample older than arm.sensor_stale_periods arm periods: force axes "
+    "hold",
+    "FORCE_NAN": "force sample not finite: the last good frame held, force axes hold",
+    "FORCE_FROZEN": "force samples frozen (counter stopped, or the noise repeats): force axes "
+    "hold",
+    "FORCE_SATURATED": "a force channel at the sensor's range for more than "
+    "arm.sensor_saturated_samples ticks: force axes hold",
     "ARM_NONFINITE": "the arm law gave a non-finite command: not sent (the plant's watchdog acts)",
     "PEER_LOST_PLANT": "nothing from the plant for 3 periods",
     "PEER_LOST_ARM": "nothing from the arm for 3 periods",

@@ -21,10 +21,11 @@ offset size    field
 ====== ======= ===========================================================================
 
 :class:`Decoder` drops (and counts by reason) anything oversized, truncated, malformed (bad
-magic, length, type, non-finite command), of another version, unauthenticated (a MAC that
-does not match: no key, another key, or bytes changed on the way), of another session, or out
-of order (a sequence number not above the last one seen from that instance and type). Which
-instance may speak for a role is the node's business (:mod:`uvms.runtime.roles`).
+magic, length, type, a non-finite command or contact reference), of another version,
+unauthenticated (a MAC that does not match: no key, another key, or bytes changed on the
+way), of another session, or out of order (a sequence number not above the last one seen
+from that instance and type). Which instance may speak for a role is the node's business
+(:mod:`uvms.runtime.roles`).
 
 A datagram may carry up to :data:`MAX_FRAMES` such frames back to back (each with its own
 header and MAC; the payload length delimits them): the plant sends the state of a tick
@@ -47,7 +48,8 @@ from uvms.runtime.auth import MAC_BYTES, Signer
 __all__ = [
     "VERSION", "MAX_DATAGRAM", "NODE_IDS", "NODE_NAMES", "MsgType", "Header", "JointState",
     "WrenchStamped", "Odometry", "JointVelocityCommand", "BodyVelocityCommand", "Heartbeat",
-    "Fault", "FaultReset", "Message", "Encoder", "Decoder", "DROP_REASONS", "MAX_FRAMES",
+    "Fault", "FaultReset", "ContactReference", "Message", "Encoder", "Decoder", "DROP_REASONS",
+    "MAX_FRAMES",
 ]  # fmt: skip
 
 VERSION = 2
@@ -70,6 +72,7 @@ class MsgType(IntEnum):
     HEARTBEAT = 6
     FAULT = 7
     FAULT_RESET = 8
+    CONTACT = 9
 
 
 @dataclass(frozen=True)
@@ -261,12 +264,48 @@ class FaultReset:
         return cls(b.decode())
 
 
+@dataclass(frozen=True)
+class ContactReference:
+    """What the vehicle controller takes from the arm's contact coordination
+    (``arm.coordination = "contact"``, docs/contact.md; the fields of
+    :class:`uvms.kernels.contact_state.ContactState` after the arm tick of the header's
+    tick): state (0 free motion .. 4 lost contact; in free motion the vehicle follows the
+    task), x_ref (3,) the tangential reference point (w, m), normal (3,) the estimated outward
+    unit normal (w), R_ref (9,) the orientation reference R_we^d (row-major). The vehicle's
+    reference (4.48) is :func:`uvms.kernels.vehicle.contact_reference` of them."""
+
+    state: int
+    x_ref: np.ndarray
+    normal: np.ndarray
+    R_ref: np.ndarray
+    TYPE = MsgType.CONTACT
+    _S = struct.Struct("<B15d")
+    N_STATES = 5  # free, approach, touch-down, contact, lost (kernels/contact_state)
+
+    def payload(self) -> bytes:
+        return self._S.pack(int(self.state), *self.x_ref, *self.normal, *self.R_ref)
+
+    @classmethod
+    def parse(cls, b: bytes) -> ContactReference:
+        v = cls._S.unpack(b)
+        x = np.array(v[1:])
+        if v[0] >= cls.N_STATES or not np.all(np.isfinite(x)):
+            raise ValueError("ContactReference: bad state or non-finite")
+        return cls(v[0], x[0:3], x[3:6], x[6:15])
+
+    @property
+    def active(self) -> bool:
+        """Whether the coordination holds the vehicle's reference (not in free motion)."""
+        return self.state != 0
+
+
 Message = (
     JointState | WrenchStamped | Odometry | JointVelocityCommand | BodyVelocityCommand
-    | Heartbeat | Fault | FaultReset
+    | Heartbeat | Fault | FaultReset | ContactReference
 )  # fmt: skip
 _CLASSES = {c.TYPE: c for c in (JointState, WrenchStamped, Odometry, JointVelocityCommand,
-                                 BodyVelocityCommand, Heartbeat, Fault, FaultReset)}  # fmt: skip
+                                 BodyVelocityCommand, Heartbeat, Fault, FaultReset,
+                                 ContactReference)}  # fmt: skip
 
 
 def _instance() -> int:

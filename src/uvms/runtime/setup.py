@@ -53,16 +53,13 @@ class RunSetup:
 def build_setup(s: Scenario) -> RunSetup:
     """Check and build the run's pieces (ValueError naming the field, as simulate does).
 
-    The nodes run the kernels: an option they do not have yet is refused here, naming it."""
+    The nodes run the kernels: an option they do not have yet is refused here, naming it
+    (both coordinations run: ``"contact"`` through the arm node's ContactState and the
+    vehicle's ContactReference, docs/runtime.md)."""
     arm, mounting = zebra_zero(), zenom_mounting()
     why = kernel_unsupported(arm, mounting, s.arm)
     if why is not None:
         raise ValueError(f"{why}: the runtime's kernels do not have this option yet")
-    if s.arm.coordination == "contact" and s.task.force_n > 0:  # docs/contact.md
-        raise ValueError(
-            'arm.coordination: the runtime nodes run "thesis" only (the contact coordination '
-            'is in the simulator, uvms run); set arm.coordination = "thesis"'
-        )
     dt = s.plant_dt_s
     q0, eta0, T_we0, task, q_star = run_start(s, arm, mounting)
     return RunSetup(

@@ -9,6 +9,8 @@ Topics and who subscribes (:data:`SUBSCRIPTIONS`):
   state as one datagram (:data:`uvms.runtime.messages.MAX_FRAMES`)
 - ``joint_state``, ``wrench``, ``odom``: the same messages one by one (a tool's, a test's)
 - ``arm_cmd``: arm -> plant; ``vehicle_cmd``: vehicle -> plant
+- ``contact``: arm -> vehicle (every arm period under the contact coordination): the
+  coordination's reference for the vehicle (:class:`uvms.runtime.messages.ContactReference`)
 - ``heartbeat``, ``fault``, ``reset``: everyone -> everyone
 
 Zenoh: key ``{prefix}/{topic}``; each node listens on ``tcp/{host}:{port}`` and connects to
@@ -28,13 +30,13 @@ from typing import Protocol
 __all__ = ["TOPICS", "SUBSCRIPTIONS", "Transport", "UdpTransport", "ZenohTransport",
            "MemoryBus", "make_transport"]  # fmt: skip
 
-TOPICS = ("state", "joint_state", "wrench", "odom", "arm_cmd", "vehicle_cmd", "heartbeat",
-          "fault", "reset")  # fmt: skip
+TOPICS = ("state", "joint_state", "wrench", "odom", "arm_cmd", "vehicle_cmd", "contact",
+          "heartbeat", "fault", "reset")  # fmt: skip
 _ALL = ("heartbeat", "fault", "reset")
 SUBSCRIPTIONS: dict[str, tuple[str, ...]] = {
     "plant": ("arm_cmd", "vehicle_cmd") + _ALL,
     "arm": ("state", "joint_state", "wrench", "odom") + _ALL,
-    "vehicle": ("state", "joint_state", "wrench", "odom") + _ALL,
+    "vehicle": ("state", "joint_state", "wrench", "odom", "contact") + _ALL,
     "tool": TOPICS,
 }
 

@@ -9,6 +9,15 @@ each state received: tau held from the last controller update, tau_E the measure
 that state carried to the vehicle (4.51). It sends the mean nu over that period (the
 zero-order hold that moves the Nomad as far as the per-tick nu would), stamped with the
 state's tick.
+
+Under the contact coordination (``arm.coordination = "contact"``, docs/contact.md) the
+controller's reference is, as in :func:`uvms.kernels.loop.controller_tick`, (4.48) from the
+measured contact (:func:`uvms.control.ticks.vehicle_contact_tick`): the coordination's x_ref,
+estimated normal and R_ref come from the arm node (:class:`uvms.runtime.messages.
+ContactReference`, topic ``contact``). At the vehicle tick k the node takes the newest one of
+a state before k: the simulator's vehicle tick runs before the arm's at k, on the
+coordination after the arm tick k - n_arm. None yet, or the coordination in free motion: the
+task's reference.
 """
 
 from __future__ import annotations
@@ -23,10 +32,12 @@ from uvms.kernels.kinematics import Kinematics
 from uvms.kernels.vehicle import init_vehicle_state
 from uvms.runtime.clock import ComputeStats, LoopStats
 from uvms.runtime.controller_node import ControllerNode
-from uvms.runtime.messages import BodyVelocityCommand
+from uvms.runtime.messages import NODE_IDS, BodyVelocityCommand, MsgType
 from uvms.runtime.recorder import RowWriter
 
 __all__ = ["VehicleNode", "VEHICLE_COLUMNS"]
+
+_ARM = NODE_IDS["arm"]
 
 VEHICLE_COLUMNS = (
     "tick", "veh_ref_x", "veh_ref_y", "veh_ref_yaw", "veh_tau_x", "veh_tau_y", "veh_tau_yaw",
@@ -52,7 +63,21 @@ class VehicleNode(ControllerNode):
         self.ctl_stats = LoopStats(setup.n_veh * setup.dt)
         self.ctl_compute = ComputeStats()  # the controller's step alone
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", VEHICLE_COLUMNS)
+        self.contact = setup.scenario.arm.coordination == "contact"
+        self.contact_refs: list = []  # the arm's newest ContactReferences, (tick, message)
         self._warm_up()
+
+    def on_message(self, h, msg) -> None:
+        if h.type == MsgType.CONTACT:
+            if h.node == _ARM:  # the arm's: nobody else speaks for the coordination
+                self.contact_refs = [*self.contact_refs[-3:], (h.tick, msg)]
+        else:
+            super().on_message(h, msg)
+
+    def _contact_ref(self, k: int):
+        """The newest ContactReference of a state before tick k (module docstring), or None."""
+        got = [(tick, m) for tick, m in self.contact_refs if tick < k]
+        return max(got, key=lambda x: x[0])[1] if got else None
 
     def _warm_up(self) -> None:
         """Load the compiled entry points now, on scratch copies (see ArmNode._warm_up)."""
@@ -62,6 +87,8 @@ class VehicleNode(ControllerNode):
         # every argument given, as compute gives them (numba types an omitted default apart)
         ticks.vehicle_tick(self.vst.copy(), self.p, kin, z3, np.zeros(6), self.ref.copy(),
                            0.0, 0.0)  # fmt: skip
+        ticks.vehicle_contact_tick(self.vst.copy(), self.p, kin, z3, np.zeros(6), z3.copy(),
+                                   z3.copy(), np.zeros(9), 0.0, 0.0)  # fmt: skip
         ticks.rov_emulation(self.p, kin, z3.copy(), z3, np.zeros(6), 1, 1, self.setup.dt,
                             np.zeros(3))  # fmt: skip
 
@@ -81,7 +108,13 @@ class VehicleNode(ControllerNode):
             ticks.reference_at(self.p, k * st.dt, self.ref)
             t_nav = odom[1].t_nav  # the pose's own time (the message's tick when not known)
             t_nav = t_nav if math.isfinite(t_nav) else odom[0] * st.dt
-            ticks.vehicle_tick(self.vst, self.p, self.kin, eta, w, self.ref, t_nav, k * st.dt)
+            c = self._contact_ref(k) if self.contact else None
+            if c is not None and c.active:  # (4.48) from the measured contact
+                ticks.vehicle_contact_tick(self.vst, self.p, self.kin, eta, w, c.x_ref,
+                                           c.normal, c.R_ref, t_nav, k * st.dt)  # fmt: skip
+            else:
+                ticks.vehicle_tick(self.vst, self.p, self.kin, eta, w, self.ref, t_nav,
+                                   k * st.dt)  # fmt: skip
             self.ctl_compute.stop(t0_ctl)
             v = self.vst[0]
             now = self.clock.now_ns()

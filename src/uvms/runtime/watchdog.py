@@ -1,4 +1,5 @@
-"""Watchdogs on the plant's command inputs, and the check of force samples in the arm node.
+"""The watchdog on the plant's command inputs (the force samples' health is the kernels',
+:func:`uvms.kernels.health.arm_health`, in the arm node's tick).
 
 :class:`CommandWatchdog` counts, in plant ticks, the silence since the last command was
 applied. Commands are expected every ``period`` ticks; with ``m`` whole periods missing:
@@ -22,7 +23,7 @@ import math
 
 import numpy as np
 
-__all__ = ["CommandWatchdog", "check_force"]
+__all__ = ["CommandWatchdog"]
 
 
 class CommandWatchdog:
@@ -94,27 +95,3 @@ class CommandWatchdog:
         self.u_last, self.j_last = np.zeros_like(self.u_last), j
         self.after_reset, self.accept_tol, self.j_ramp_in = True, accept_tol, None
         return changes
-
-
-def check_force(wrench: np.ndarray, saturated_bits: int, limits: np.ndarray, age_ticks: int,
-                stale_ticks: int) -> str | None:  # fmt: skip
-    """Why a force sample cannot be used, or None: "FORCE_NAN", "FORCE_SATURATED", "FORCE_STALE".
-
-    wrench: (6,) [f; m] (N, N m), an array or a list. saturated_bits: the driver's flags
-    (bit i: axis i).
-    limits: (6,) saturation of each axis (inf: none); an axis at or beyond it counts.
-    age_ticks: ticks between the sample and the joint state used with it.
-    """
-    w = wrench if isinstance(wrench, list) else np.asarray(wrench, dtype=float).tolist()
-    lims = limits if isinstance(limits, list) else np.asarray(limits, dtype=float).tolist()
-    for v in w:  # six floats: plain Python is the quickest
-        if not math.isfinite(v):
-            return "FORCE_NAN"
-    if saturated_bits:
-        return "FORCE_SATURATED"
-    for v, lim in zip(w, lims, strict=True):
-        if abs(v) >= lim:
-            return "FORCE_SATURATED"
-    if age_ticks > stale_ticks:
-        return "FORCE_STALE"
-    return None

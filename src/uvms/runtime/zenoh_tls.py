@@ -31,7 +31,7 @@ ROLES = ("plant", "arm", "vehicle", "tool")
 _NODES = ("plant", "arm", "vehicle")
 PUBLISHERS = {
     "state": ("plant",), "joint_state": ("plant",), "wrench": ("plant",), "odom": ("plant",),
-    "arm_cmd": ("arm",), "vehicle_cmd": ("vehicle",),
+    "arm_cmd": ("arm",), "vehicle_cmd": ("vehicle",), "contact": ("arm",),
     "heartbeat": _NODES, "fault": _NODES, "reset": ("tool",),
 }  # fmt: skip
 
