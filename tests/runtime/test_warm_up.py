@@ -14,9 +14,11 @@ import uvms.control.ticks as ticks
 import uvms.sim.plant as sim_plant
 from uvms.runtime.arm_node import ArmNode
 from uvms.runtime.clock import FakeClock
-from uvms.runtime.messages import JointState, Odometry, WrenchStamped
+from uvms.runtime.messages import ContactReference, JointState, Odometry, WrenchStamped
+from uvms.runtime.setup import build_setup
 from uvms.runtime.transport import MemoryBus
 from uvms.runtime.vehicle_node import VehicleNode
+from uvms.scenarios import load_scenario_with_overrides
 
 
 def _signatures() -> dict[str, int]:
@@ -42,16 +44,30 @@ def _grown(before: dict[str, int]) -> list[str]:
     return [n for n, c in after.items() if c > before.get(n, 0)]
 
 
+@pytest.mark.parametrize("scenario", ["line-contact", "unknown-plane"])
 @pytest.mark.parametrize("cls, role", [(ArmNode, "arm"), (VehicleNode, "vehicle")])
-def test_a_controller_nodes_first_tick_compiles_nothing(cfg, cls, role):
-    setup = make_setup()
+def test_a_controller_nodes_first_tick_compiles_nothing(cfg, cls, role, scenario):
+    """Both coordinations: under unknown-plane's ("contact") the arm's tick runs the
+    coordination and sends its ContactReference, and the vehicle's first tick runs on the
+    arm's reference (vehicle_contact_tick), as it arrives over the bus."""
+    setup = make_setup() if scenario == "line-contact" else build_setup(
+        load_scenario_with_overrides(scenario, ["duration_s=1"]))  # fmt: skip
     clock, bus = FakeClock(10**9), MemoryBus()
     node = cls(cfg, setup, bus.transport(role), clock)  # warms up in __init__
     Peer(bus, "plant", clock)
+    arm = Peer(bus, "arm", clock)
     node.epoch_ns = clock.now_ns()  # as start() sets it once the peers are heard
     js, odom, wrench = _inputs(setup)
+    k = 0
+    if role == "vehicle" and scenario == "unknown-plane":
+        x = np.asarray(setup.x_e0_w, dtype=float)
+        arm.send("contact", ContactReference(1, x, np.array([-1.0, 0.0, 0.0]),
+                                             np.eye(3).ravel()), 0)  # fmt: skip
+        node.poll(0.0)
+        assert node.contact_refs
+        k = setup.n_arm  # the arm's reference of the state before
     before = _signatures()
-    node.compute(0, js, odom, wrench)
+    node.compute(k, js, odom, wrench)
     assert _grown(before) == []
 
 

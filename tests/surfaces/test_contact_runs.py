@@ -160,11 +160,3 @@ def test_the_contact_coordination_runs_the_same_with_the_jit_off():
     assert set(a["contact_state"]) == {2.0, 3.0}
     assert np.all(np.isfinite(a.data))
     np.testing.assert_allclose(a.data, b.data, rtol=0, atol=1e-9)
-
-
-def test_the_runtime_refuses_the_contact_coordination_it_does_not_run():
-    from uvms.runtime.setup import build_setup
-
-    with pytest.raises(ValueError, match="arm.coordination"):
-        build_setup(load_scenario("unknown-plane"))
-    build_setup(_mode(load_scenario("unknown-plane"), "thesis"))  # the thesis's: accepted
