@@ -153,10 +153,11 @@ def _offsets(dtype: np.dtype) -> dict[str, int]:
 
 REF_SIZE = REF.itemsize // 8
 ARM_OUT_SIZE = ARM_OUT.itemsize // 8
-REF_X, REF_XD, REF_R, REF_OMEGA, REF_F_D, REF_F_D_DOT = _offsets(REF).values()
-OUT_E_X_R, OUT_E_F_Z, OUT_ORI, OUT_DLS, OUT_LIMITED, OUT_COND, OUT_SCALE = (
-    _offsets(ARM_OUT).values()
-)
+_R, _O = _offsets(REF), _offsets(ARM_OUT)  # the kernels' indices, by field name
+REF_X, REF_XD, REF_R, REF_OMEGA = _R["x_w"], _R["x_dot_w"], _R["R_we"], _R["omega_w"]
+REF_F_D, REF_F_D_DOT = _R["f_d"], _R["f_d_dot"]
+OUT_E_X_R, OUT_E_F_Z, OUT_ORI, OUT_DLS = _O["e_x_r"], _O["e_f_z"], _O["ori_err"], _O["dls"]
+OUT_LIMITED, OUT_COND, OUT_SCALE = _O["limited"], _O["cond"], _O["speed_scale"]
 
 
 def named(flat: np.ndarray, dtype: np.dtype) -> np.void:

@@ -104,7 +104,7 @@ class ArmNode(ControllerNode):
         self.R_wr_out = np.zeros(9)
         self.sat = np.zeros(6)
         self.contact = s.arm.coordination == _CONTACT
-        self.eta_pose = np.asarray(setup.eta0, dtype=float)  # the last finite pose
+        self.eta_pose = np.ascontiguousarray(setup.eta0, dtype=float)  # the last finite pose
         self.last_veh_tick = -1
         self.start_due = True  # the controllers' start, in the first tick that can take it
         self.tare_due = bool(s.tool.tare_at_start)  # ... on a good sample
