@@ -19,7 +19,8 @@ from uvms.report.platform_claims import platform_claims
 from uvms.scenarios import load_scenario, load_scenario_with_overrides
 from uvms.scenarios.schema import RovSpec
 from uvms.signals import SIGNALS
-from uvms.sim import build_params, simulate
+from uvms.sim import simulate
+from uvms.sim.params import build_params
 from uvms.vehicles.model import vehicle_model
 
 

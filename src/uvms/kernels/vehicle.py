@@ -28,7 +28,7 @@ Kernels:
 - ``vehicle_step(st, p, kin, x_w, R_wv, w, ref_x, ref_R)``: one vehicle tick; writes
   st.tau, st.eta_ref, st.mu, st.moving. x_w, R_wv: the measured pose (arrays); w the contact
   wrench read (6-tuple [f; m], frame p, about the wrist centre; carried to v by (4.51) for
-  ``contact_feedforward``); kin the tick's Kinematics (R_vp and the
+  ``contact_feedforward``, when finite); kin the tick's Kinematics (R_vp and the
   manipulability w at the same q). p: the run's parameter record (vehicle spec, mounting,
   derived w*, R_be*, x_e_b*, the alignment filter factor exp(-T / T_filter)). Navigation
   that is not finite (or found stale by ``nav_check``) holds: tau = 0, nothing integrated;
@@ -189,7 +189,8 @@ def vehicle_step(st, p, kin, x_w, R_wv, w, ref_x, ref_R):
         r = restoring(p.rov_model, R)
         t6 = (t6[0] + r[0], t6[1] + r[1], t6[2] + r[2], t6[3] + r[3], t6[4] + r[4],
               t6[5] + r[5])  # fmt: skip
-    if v.contact_feedforward:  # the measured contact wrench (4.51), held against
+    if v.contact_feedforward and _finite(w):  # the measured contact wrench (4.51), held
+        # against; a reading that is not finite is not fed forward (the arm's gate holds it)
         f_e, m_e = tau_e(mat9(kin.R_vp), vec3(kin.x_p_v), w)
         tau_E = (f_e[0], f_e[1], f_e[2], m_e[0], m_e[1], m_e[2])
         t6 = (t6[0] - tau_E[0], t6[1] - tau_E[1], t6[2] - tau_E[2], t6[3] - tau_E[3],
