@@ -16,6 +16,7 @@ from numba.core.registry import CPUDispatcher
 from scipy.spatial.transform import Rotation
 
 import uvms.kernels.orientation as ori
+from rotation_support import gimbal_rotations, random_rotations, rot_rpy
 from uvms.kernels import rotation
 from uvms.kernels.jit import jit_disabled
 
@@ -27,26 +28,10 @@ def _t(M) -> tuple:
     return tuple(float(v) for v in np.ravel(M))
 
 
-def _rot(rpy) -> np.ndarray:
-    """R = Rz(phi) Ry(theta) Rx(psi) of rpy = (psi, theta, phi), by scipy."""
-    psi, theta, phi = rpy
-    return Rotation.from_euler("ZYX", [phi, theta, psi]).as_matrix()
 
 
-def _random_rotations(seed: int, n: int) -> np.ndarray:
-    return Rotation.random(n, random_state=np.random.default_rng(seed)).as_matrix()
 
 
-def _gimbal_rotations(seed: int, n: int) -> list[np.ndarray]:
-    """Rotations with pitch exactly +-90 deg and within 1e-11 rad of it."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(n):
-        psi, phi = rng.uniform(-math.pi, math.pi, 2)
-        sign = rng.choice([-1.0, 1.0])
-        for off in (0.0, 1e-11):
-            out.append(_rot((psi, sign * (math.pi / 2 - off), phi)))
-    return out
 
 
 def _flat(value) -> np.ndarray:
@@ -81,14 +66,14 @@ def test_wrap_angle_range_and_period():
 
 
 def test_rpy_error_takes_the_nearest_branch_and_rebuilds_the_desired_rotation():
-    Rs = _random_rotations(5, 300)
-    Rds = list(_random_rotations(6, 250)) + _gimbal_rotations(7, 25)
+    Rs = random_rotations(5, 300)
+    Rds = list(random_rotations(6, 250)) + gimbal_rotations(7, 25)
     for R, R_d in zip(Rs, Rds, strict=True):
         e, phi, phi_d = ori.rpy_error(_t(R), _t(R_d))
         phi_s, theta_s, psi_s = Rotation.from_matrix(R).as_euler("ZYX")
         np.testing.assert_allclose(phi, [psi_s, theta_s, phi_s], atol=1e-12)
         np.testing.assert_allclose(np.array(phi_d) - np.array(phi), e, atol=1e-12)
-        np.testing.assert_allclose(_rot(phi_d), R_d, atol=1e-9)  # phi_d is an RPY of R_d
+        np.testing.assert_allclose(rot_rpy(phi_d), R_d, atol=1e-9)  # phi_d is an RPY of R_d
         assert np.all(np.abs(e) <= math.pi)
         # no 2 pi k shift of either scipy-built branch of R_d is nearer than e
         if abs(R_d[2, 0]) > 1.0 - 1e-9:
@@ -105,7 +90,7 @@ def test_rpy_error_is_the_angle_difference_for_small_errors():
     for _ in range(100):
         rpy = np.array([rng.uniform(-3, 3), rng.uniform(-1.3, 1.3), rng.uniform(-3, 3)])
         delta = rng.normal(scale=1e-3, size=3)
-        e, _, _ = ori.rpy_error(_t(_rot(rpy)), _t(_rot(rpy + delta)))
+        e, _, _ = ori.rpy_error(_t(rot_rpy(rpy)), _t(rot_rpy(rpy + delta)))
         np.testing.assert_allclose(e, delta, atol=1e-10)
 
 
@@ -118,8 +103,9 @@ def test_rpy_to_omega_matches_finite_differences_and_J_R_inverts_it():
     for _ in range(100):
         rpy = np.array([rng.uniform(-3, 3), rng.uniform(-1.4, 1.4), rng.uniform(-3, 3)])
         rpy_dot = rng.normal(size=3)
-        R_dot = (_rot(rpy + h * rpy_dot) - _rot(rpy - h * rpy_dot)) / (2 * h)
-        omega = _skew_to_vec(R_dot @ _rot(rpy).T)  # S(omega) = R_dot R^T, omega in the outer frame
+        R_dot = (rot_rpy(rpy + h * rpy_dot) - rot_rpy(rpy - h * rpy_dot)) / (2 * h)
+        # S(omega) = R_dot R^T, omega in the outer frame
+        omega = _skew_to_vec(R_dot @ rot_rpy(rpy).T)
         E = np.array(ori.rpy_to_omega(_t(rpy))).reshape(3, 3)
         np.testing.assert_allclose(E @ rpy_dot, omega, atol=1e-8)
         J_R, ok = ori.rpy_rate_jacobian(_t(rpy))
@@ -151,8 +137,8 @@ def test_omega_command_rpy_is_the_map_of_the_rpy_rates():
         assert not singular
         # independent: d/dt R(rpy + t u) R^T at t = 0, by finite differences, plus omega_d
         h = 1e-6
-        R_dot = (_rot(rpy + h * u) - _rot(rpy - h * u)) / (2 * h)
-        np.testing.assert_allclose(w, omega_d + _skew_to_vec(R_dot @ _rot(rpy).T), atol=1e-7)
+        R_dot = (rot_rpy(rpy + h * u) - rot_rpy(rpy - h * u)) / (2 * h)
+        np.testing.assert_allclose(w, omega_d + _skew_to_vec(R_dot @ rot_rpy(rpy).T), atol=1e-7)
 
 
 def test_omega_command_rpy_gives_the_rpy_rates_of_4_43_away_from_the_reference():
@@ -264,14 +250,15 @@ def test_rpy_closed_loop_error_decays_exponentially_per_angle():
     phi_0 = np.array([0.4, -0.5, 1.0])
     phi_d = np.array([-0.3, 0.6, 0.2])
     angles, singular = _run_closed_loop(
-        ori.ORIENTATION_RPY, _rot(phi_0), lambda t: _rot(phi_d), lambda t: np.zeros(3), K, T, n
+        ori.ORIENTATION_RPY, rot_rpy(phi_0), lambda t: rot_rpy(phi_d), lambda t: np.zeros(3), K,
+        T, n,
     )
     assert not singular
     assert angles[-1] < 0.2 * angles[0]
     # replay to read e(t) and compare with e(0) exp(-K t)
-    R = Rotation.from_matrix(_rot(phi_0))
+    R = Rotation.from_matrix(rot_rpy(phi_0))
     for k in range(n):
-        e, p, pd = ori.rpy_error(_t(R.as_matrix()), _t(_rot(phi_d)))
+        e, p, pd = ori.rpy_error(_t(R.as_matrix()), _t(rot_rpy(phi_d)))
         want = (phi_d - phi_0) * math.exp(-K * k * T)
         np.testing.assert_allclose(e, want, atol=0.01 * np.abs(phi_d - phi_0).max())
         w, _ = ori.omega_command_rpy((0.0, 0.0, 0.0), tuple(K * v for v in e), p, pd)
@@ -282,7 +269,7 @@ def test_rpy_closed_loop_error_decays_exponentially_per_angle():
 
 
 def test_every_orientation_kernel_runs_as_python_with_the_same_results():
-    R, R_d = _random_rotations(16, 2)
+    R, R_d = random_rotations(16, 2)
     z3, o3 = (0.0, 0.0, 0.0), (0.1, 0.2, 0.3)
     calls = [
         ("wrap_angle", (7.0,)),

@@ -13,6 +13,7 @@ import pytest
 from numba.core.registry import CPUDispatcher
 from scipy.spatial.transform import Rotation
 
+from rotation_support import gimbal_rotations, random_rotations, rot_rpy
 from uvms.kernels import rotation as rot
 from uvms.kernels.jit import jit_disabled
 
@@ -28,26 +29,10 @@ def _m(R9) -> np.ndarray:
     return np.reshape(np.array(R9), (3, 3))
 
 
-def _rot(rpy) -> np.ndarray:
-    """R = Rz(phi) Ry(theta) Rx(psi) of rpy = (psi, theta, phi), by scipy."""
-    psi, theta, phi = rpy
-    return Rotation.from_euler("ZYX", [phi, theta, psi]).as_matrix()
 
 
-def _random_rotations(seed: int, n: int) -> np.ndarray:
-    return Rotation.random(n, random_state=np.random.default_rng(seed)).as_matrix()
 
 
-def _gimbal_rotations(seed: int, n: int) -> list[np.ndarray]:
-    """Rotations with pitch exactly +-90 deg and within 1e-11 rad of it."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(n):
-        psi, phi = rng.uniform(-math.pi, math.pi, 2)
-        sign = rng.choice([-1.0, 1.0])
-        for off in (0.0, 1e-11):
-            out.append(_rot((psi, sign * (math.pi / 2 - off), phi)))
-    return out
 
 
 def _near_pi_rotations(seed: int, n: int) -> list[np.ndarray]:
@@ -125,7 +110,7 @@ def test_rotation_log_inverts_rodrigues():
 
 
 def test_rotation_log_matches_scipy_also_near_pi():
-    rotations = list(_random_rotations(21, 300)) + _near_pi_rotations(22, 100)
+    rotations = list(random_rotations(21, 300)) + _near_pi_rotations(22, 100)
     for R in rotations:
         e = np.array(rot.rotation_log(_t(R)))
         want = Rotation.from_matrix(R).as_rotvec()
@@ -142,11 +127,11 @@ def test_rotation_log_matches_scipy_also_near_pi():
 def test_rpy_to_rot_matches_scipy():
     rng = np.random.default_rng(23)
     for rpy in rng.uniform(-4.0, 4.0, size=(500, 3)):
-        np.testing.assert_allclose(_m(rot.rpy_to_rot(_t(rpy))), _rot(rpy), atol=1e-14)
+        np.testing.assert_allclose(_m(rot.rpy_to_rot(_t(rpy))), rot_rpy(rpy), atol=1e-14)
 
 
 def test_rpy_branch_0_matches_scipy():
-    for R in _random_rotations(2, 500):
+    for R in random_rotations(2, 500):
         psi, theta, phi = rot.rot_to_rpy(_t(R), 0)
         phi_s, theta_s, psi_s = Rotation.from_matrix(R).as_euler("ZYX")
         np.testing.assert_allclose([psi, theta, phi], [psi_s, theta_s, phi_s], atol=1e-12)
@@ -154,12 +139,12 @@ def test_rpy_branch_0_matches_scipy():
 
 
 def test_rpy_both_branches_rebuild_the_rotation_also_at_gimbal_lock():
-    rotations = list(_random_rotations(3, 300)) + _gimbal_rotations(4, 50)
+    rotations = list(random_rotations(3, 300)) + gimbal_rotations(4, 50)
     for R in rotations:
         r0 = rot.rot_to_rpy(_t(R), 0)
         r1 = rot.rot_to_rpy(_t(R), 1)
-        np.testing.assert_allclose(_rot(r0), R, atol=1e-9)
-        np.testing.assert_allclose(_rot(r1), R, atol=1e-9)
+        np.testing.assert_allclose(rot_rpy(r0), R, atol=1e-9)
+        np.testing.assert_allclose(rot_rpy(r1), R, atol=1e-9)
         assert abs(r0[1]) <= math.pi / 2 + 1e-12
         assert abs(r1[1]) >= math.pi / 2 - 1e-9  # theta in [pi/2, 3pi/2], wrapped
         assert all(-math.pi <= a <= math.pi for a in (*r0, *r1))
@@ -169,7 +154,7 @@ def test_rpy_both_branches_rebuild_the_rotation_also_at_gimbal_lock():
 
 
 def test_rot_to_quat_matches_scipy_with_scalar_first_and_nonnegative():
-    for R in _random_rotations(12, 300):
+    for R in random_rotations(12, 300):
         np.testing.assert_allclose(
             rot.rot_to_quat(_t(R)), _scalar_first(Rotation.from_matrix(R)), atol=1e-12
         )
@@ -206,7 +191,7 @@ def test_quat_to_rot_matches_scipy_and_normalises():
 
 
 def test_quat_multiply_is_the_product_of_the_rotations():
-    Rs, R2s = _random_rotations(26, 300), _random_rotations(27, 300)
+    Rs, R2s = random_rotations(26, 300), random_rotations(27, 300)
     for R1, R2 in zip(Rs, R2s, strict=True):
         Q12 = rot.quat_multiply(rot.rot_to_quat(_t(R1)), rot.rot_to_quat(_t(R2)))  # (C.7)
         want = Rotation.from_matrix(R1) * Rotation.from_matrix(R2)
@@ -216,7 +201,7 @@ def test_quat_multiply_is_the_product_of_the_rotations():
 
 
 def test_quaternion_error_is_2_delta_eps_of_Qd_Qinv_by_scipy():
-    Rs, Rds = _random_rotations(10, 300), _random_rotations(11, 300)
+    Rs, Rds = random_rotations(10, 300), random_rotations(11, 300)
     for R, R_d in zip(Rs, Rds, strict=True):
         x, y, z, w = (Rotation.from_matrix(R_d) * Rotation.from_matrix(R).inv()).as_quat()
         if w < 0:
@@ -233,7 +218,7 @@ def test_quaternion_error_is_2_delta_eps_of_Qd_Qinv_by_scipy():
 
 
 def test_rotation_angle_matches_scipy():
-    Rs, Rds = _random_rotations(13, 300), _random_rotations(14, 300)
+    Rs, Rds = random_rotations(13, 300), random_rotations(14, 300)
     for R, R_d in zip(Rs, Rds, strict=True):
         want = (Rotation.from_matrix(R).inv() * Rotation.from_matrix(R_d)).magnitude()
         assert rot.rotation_angle(_t(R), _t(R_d)) == pytest.approx(want, abs=1e-12)
@@ -255,7 +240,7 @@ def test_rotation_angle_is_exact_to_rounding_at_small_and_large_angles(angle):
 
 
 def test_is_rotation():
-    for R in list(_random_rotations(28, 100)) + _near_pi_rotations(29, 20):
+    for R in list(random_rotations(28, 100)) + _near_pi_rotations(29, 20):
         assert rot.is_rotation(_t(R))
     assert not rot.is_rotation(_t(np.diag([1.0, 1.0, -1.0])))  # a reflection
     assert not rot.is_rotation(_t(2.0 * np.eye(3)))
@@ -267,8 +252,8 @@ def test_is_rotation():
 
 
 def test_every_rotation_kernel_runs_as_python_with_the_same_results():
-    R, R_d = _random_rotations(16, 2)
-    R_g = _t(_rot((0.3, math.pi / 2, -0.2)))  # gimbal lock: the other code path of rot_to_rpy
+    R, R_d = random_rotations(16, 2)
+    R_g = _t(rot_rpy((0.3, math.pi / 2, -0.2)))  # gimbal lock: the other code path of rot_to_rpy
     R_pi = _t(_near_pi_rotations(30, 2)[-6])  # by pi about (1, -1, 0): Shepperd's other branch
     k = (0.6, 0.0, 0.8)
     calls = [

@@ -19,6 +19,8 @@ the same process and run, so that the ratios compare like with like:
   (:mod:`uvms.bench.mujoco`; skipped, with the reason, without the ``mujoco`` package);
 - a sweep's overhead over its runs' own compute: 400 full ``line-contact`` runs on 2 local
   workers (100 with ``quick``) against one run alone (:mod:`uvms.bench.sweep`);
+- the BlueROV2 Heavy + Reach Alpha 5's 32 s ``hull-cleaning`` beside the thesis's
+  ``line-contact``, interleaved (:mod:`uvms.bench.platforms`);
 - the compiled engine's first call in fresh processes: whether numba's on-disk cache was
   used (no compilation) and how long import plus first run took; and (not with ``quick``)
   one process with an empty cache directory, which shows the compile time.
@@ -214,6 +216,7 @@ def run_benchmarks(quick: bool = False, fresh: bool = True, sweep: bool = True) 
     """
     from uvms.bench.contact import contact_vs_thesis
     from uvms.bench.mujoco import mujoco_vs_internal
+    from uvms.bench.platforms import platforms_side_by_side
     from uvms.bench.sweep import sweep_overhead
     from uvms.bench.urdf import urdf_vs_closed_form
 
@@ -231,6 +234,7 @@ def run_benchmarks(quick: bool = False, fresh: bool = True, sweep: bool = True) 
     res.update(urdf_vs_closed_form(repeat=3 if quick else 9))
     res.update(mujoco_vs_internal(quick))
     res.update(contact_vs_thesis(repeat=3 if quick else 9))
+    res.update(platforms_side_by_side(repeat=3 if quick else 9))
     if sweep:
         res.update(sweep_overhead(n_runs=100 if quick else 400, workers=2))
     if fresh:
@@ -250,7 +254,7 @@ def run_benchmarks(quick: bool = False, fresh: bool = True, sweep: bool = True) 
         "urdf_over_closed_form", "urdf_kernel_over_closed_form",
         "sweep_wall_over_runs_compute", "sweep_overhead",
         "sweep_cpu_over_runs_compute", "mujoco_over_internal",
-        "contact_over_thesis_step",
+        "contact_over_thesis_step", "hull_cleaning_step_over_line_contact_step",
     ):  # fmt: skip
         if key in res:
             res["ratios"][key] = res[key]
@@ -258,6 +262,9 @@ def run_benchmarks(quick: bool = False, fresh: bool = True, sweep: bool = True) 
         "step_at_most_1us": step_c <= 1e-6,
         "step_not_slower_than_pinocchio_call": step_c <= pin_s,
         "realtime_factor_at_least_1000": res["realtime_factor"] >= 1000.0,
+        "hull_cleaning_realtime_factor_at_least_1000": (
+            res["hull_cleaning_realtime_factor"] >= 1000.0
+        ),
     }
     if fresh:
         second = res["fresh_processes"][1]
@@ -335,6 +342,15 @@ def format_table(r: dict[str, Any]) -> str:
             "plant step, 25 s line-contact, coordination contact / thesis (tick loop): "
             f"{r['contact_contact_step_s'] * 1e9:.0f} / {r['contact_thesis_step_s'] * 1e9:.0f} "
             f"ns = {r['contact_over_thesis_step']:.2f}x"
+        )
+    if "hull_cleaning_realtime_factor" in r:
+        lines.append(
+            f"32 s hull-cleaning (BlueROV2 Heavy, 8 thrusters, Reach Alpha 5; 6-DOF (3.1)) / "
+            f"25 s line-contact, tick loop: {r['hull_cleaning_run_s'] * 1e3:.1f} / "
+            f"{r['line_contact_run_s'] * 1e3:.1f} ms = "
+            f"{r['hull_cleaning_realtime_factor']:.0f}x / "
+            f"{r['line_contact_realtime_factor']:.0f}x real time; per plant step "
+            f"{r['hull_cleaning_step_over_line_contact_step']:.2f}x"
         )
     if "sweep_overhead" in r:
         w, n = r["sweep_workers"], r["sweep_runs"]

@@ -51,8 +51,12 @@ def _row(A, i, x):
 
 
 @kernel(inline=True)
-def _mv6(A, x):
-    """A @ x of a 6x6 array and a 6-tuple."""
+def _mv6(A, x, diagonal):
+    """A @ x of a 6x6 array and a 6-tuple; ``diagonal`` (A known diagonal, the record's flag)
+    skips the zero terms, which add nothing: the same numbers, fewer operations."""
+    if diagonal != 0.0:
+        return (A[0, 0] * x[0], A[1, 1] * x[1], A[2, 2] * x[2], A[3, 3] * x[3],
+                A[4, 4] * x[4], A[5, 5] * x[5])  # fmt: skip
     return (_row(A, 0, x), _row(A, 1, x), _row(A, 2, x), _row(A, 3, x), _row(A, 4, x),
             _row(A, 5, x))  # fmt: skip
 
@@ -79,7 +83,7 @@ def restoring(veh, R_wv):
 def coriolis_times(veh, nu):
     """C(nu) nu of (3.4a) for the total inertia M: with ``(a; b) = M nu`` (3 + 3),
     ``C(nu) nu = (omega x a; v x a + omega x b)``, v and omega the halves of nu. 6-tuple."""
-    Mnu = _mv6(veh.M, nu)
+    Mnu = _mv6(veh.M, nu, veh.M_diagonal)
     a = (Mnu[0], Mnu[1], Mnu[2])
     b = (Mnu[3], Mnu[4], Mnu[5])
     v = (nu[0], nu[1], nu[2])
@@ -92,13 +96,29 @@ def coriolis_times(veh, nu):
 @kernel
 def damping_times(veh, nu):
     """D(nu) nu = D_lin nu + diag(d_quad |nu|) nu, (3.5) (3.14 in 6 DOF). 6-tuple (N, N m)."""
-    L = _mv6(veh.D_lin, nu)
+    L = _mv6(veh.D_lin, nu, veh.D_diagonal)
     q = veh.d_quad
     return (
         L[0] + q[0] * abs(nu[0]) * nu[0], L[1] + q[1] * abs(nu[1]) * nu[1],
         L[2] + q[2] * abs(nu[2]) * nu[2], L[3] + q[3] * abs(nu[3]) * nu[3],
         L[4] + q[4] * abs(nu[4]) * nu[4], L[5] + q[5] * abs(nu[5]) * nu[5],
     )  # fmt: skip
+
+
+@kernel(inline=True)
+def _nu_dot_held(veh, nu, tau, g, v_c):
+    """nu_dot of (3.1) with what is held over a step computed once: g the restoring forces
+    g(R_wv) and v_c = R_wv^T v_c_w the current in v (both 3-/6-tuples, R_wv held)."""
+    nu_r = (nu[0] - v_c[0], nu[1] - v_c[1], nu[2] - v_c[2], nu[3], nu[4], nu[5])
+    c = coriolis_times(veh, nu_r)
+    d = damping_times(veh, nu_r)
+    rhs = (
+        tau[0] - c[0] - d[0] - g[0], tau[1] - c[1] - d[1] - g[1], tau[2] - c[2] - d[2] - g[2],
+        tau[3] - c[3] - d[3] - g[3], tau[4] - c[4] - d[4] - g[4], tau[5] - c[5] - d[5] - g[5],
+    )  # fmt: skip
+    a = _mv6(veh.M_inv, rhs, veh.M_diagonal)
+    vc_dot = cross((nu[3], nu[4], nu[5]), v_c)  # nu_c_dot = -omega x v_c
+    return (a[0] - vc_dot[0], a[1] - vc_dot[1], a[2] - vc_dot[2], a[3], a[4], a[5])
 
 
 @kernel
@@ -108,18 +128,7 @@ def nu_dot6(veh, nu, tau, R_wv, v_c_w):
     nu: body velocity (6-tuple, v). tau: force and torque in v about its origin (6-tuple, N,
     N m): thrust plus the contact term tau_E of (3.8). R_wv: 9-tuple. v_c_w: current in w.
     """
-    v_c = mtv(R_wv, v_c_w)
-    nu_r = (nu[0] - v_c[0], nu[1] - v_c[1], nu[2] - v_c[2], nu[3], nu[4], nu[5])
-    c = coriolis_times(veh, nu_r)
-    d = damping_times(veh, nu_r)
-    g = restoring(veh, R_wv)
-    rhs = (
-        tau[0] - c[0] - d[0] - g[0], tau[1] - c[1] - d[1] - g[1], tau[2] - c[2] - d[2] - g[2],
-        tau[3] - c[3] - d[3] - g[3], tau[4] - c[4] - d[4] - g[4], tau[5] - c[5] - d[5] - g[5],
-    )  # fmt: skip
-    a = _mv6(veh.M_inv, rhs)
-    vc_dot = cross((nu[3], nu[4], nu[5]), v_c)  # nu_c_dot = -omega x v_c
-    return (a[0] - vc_dot[0], a[1] - vc_dot[1], a[2] - vc_dot[2], a[3], a[4], a[5])
+    return _nu_dot_held(veh, nu, tau, restoring(veh, R_wv), mtv(R_wv, v_c_w))
 
 
 @kernel(inline=True)
@@ -132,10 +141,11 @@ def _axpy6(x, h, k):
 def rk4_nu6(veh, nu, tau, R_wv, v_c_w, dt):
     """nu after dt (s) by classical RK4 of :func:`nu_dot6`; tau, R_wv and v_c_w held."""
     h = 0.5 * dt
-    k1 = nu_dot6(veh, nu, tau, R_wv, v_c_w)
-    k2 = nu_dot6(veh, _axpy6(nu, h, k1), tau, R_wv, v_c_w)
-    k3 = nu_dot6(veh, _axpy6(nu, h, k2), tau, R_wv, v_c_w)
-    k4 = nu_dot6(veh, _axpy6(nu, dt, k3), tau, R_wv, v_c_w)
+    g, v_c = restoring(veh, R_wv), mtv(R_wv, v_c_w)  # held over the step with R_wv
+    k1 = _nu_dot_held(veh, nu, tau, g, v_c)
+    k2 = _nu_dot_held(veh, _axpy6(nu, h, k1), tau, g, v_c)
+    k3 = _nu_dot_held(veh, _axpy6(nu, h, k2), tau, g, v_c)
+    k4 = _nu_dot_held(veh, _axpy6(nu, dt, k3), tau, g, v_c)
     w = dt / 6.0
     return (
         nu[0] + w * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),

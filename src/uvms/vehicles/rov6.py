@@ -103,6 +103,8 @@ class Rov6Params:
     r_g, r_b: (3,) centres of gravity and of buoyancy in frame v (m).
     down_w: (3,) direction of gravity in the world frame, normalised here; default
         ``(0, 0, -1)`` (the thesis's world, z up).
+    Derived: M_inv (6, 6); M_diagonal, D_diagonal 1.0 when M (and so M_inv), D_lin are
+    diagonal (the kernels then skip the zero terms of their products), else 0.0.
     """
 
     M: np.ndarray
@@ -114,6 +116,8 @@ class Rov6Params:
     r_b: np.ndarray = (0.0, 0.0, 0.0)  # type: ignore[assignment]
     down_w: np.ndarray = (0.0, 0.0, -1.0)  # type: ignore[assignment]
     M_inv: np.ndarray = field(init=False, repr=False)
+    M_diagonal: float = field(init=False, repr=False)
+    D_diagonal: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         M = _validate.matrix("M", self.M, (6, 6))
@@ -139,6 +143,14 @@ class Rov6Params:
         M_inv = np.linalg.inv(M)
         M_inv.setflags(write=False)
         object.__setattr__(self, "M_inv", M_inv)
+        # 1.0 when the matrix is diagonal (then M_inv is too): the kernels' products skip the
+        # zeros (the same numbers: a zero term adds nothing), a planar model's common case
+        object.__setattr__(
+            self, "M_diagonal", float(np.count_nonzero(M - np.diag(np.diag(M))) == 0)
+        )
+        object.__setattr__(
+            self, "D_diagonal", float(np.count_nonzero(D_lin - np.diag(np.diag(D_lin))) == 0)
+        )
 
     @functools.cached_property
     def record(self) -> np.record:
