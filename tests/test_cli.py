@@ -134,7 +134,7 @@ def test_list_shows_the_contact_builtins_and_the_suites(capsys):
         for f in importlib.resources.files("uvms.scenarios").iterdir()
         if f.name.endswith(".toml")
     )
-    assert len(packaged) == 8 and len(SUITES) >= 2
+    assert len(packaged) == 10 and len(SUITES) >= 2
     assert len(lines) == len(packaged) + len(SUITES)
     by_name = {line.split()[0]: line for line in lines}
     assert sorted(by_name) == sorted([*packaged, *SUITES])
@@ -147,6 +147,9 @@ def test_list_shows_the_contact_builtins_and_the_suites(capsys):
     assert all(case in by_name["bluerov"] for case in CASES)
     contact = ("unknown-plane", "unknown-offset", "unknown-cylinder")
     assert lines[5:8] == [by_name[n] for n in contact]  # after the thesis's five
+    for name in ("hull-cleaning", "pipe-inspection"):  # then the BlueROV2's
+        assert by_name[name].split()[1] == "bluerov"
+        assert by_name[name].endswith(load_scenario(name).description)
 
 
 def test_run_writes_signals_scenario_and_figures(tmp_path, capsys, fakes):

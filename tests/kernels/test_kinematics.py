@@ -20,6 +20,7 @@ from uvms.kernels.kinematics import (
     kin_jacobians,
     kin_pose,
 )
+from uvms.kernels.rotation import R_wv
 from uvms.kernels.zebra import fk_wrist
 
 Q = np.radians([10.0, 50.0, -170.0, 170.0, -40.0, 80.0])
@@ -30,7 +31,8 @@ def _kin(q, eta):
     arm, m = ZebraZero(), zenom_mounting()
     P = arm.params
     kin = init_kinematics()
-    kin_pose(kin, q, eta, P.L1, P.L2, P.L3, tuple(m.R_vb.ravel()), tuple(m.x_b_v))
+    kin_pose(kin, q, (eta[0], eta[1], 0.0), R_wv(eta[2]), P.L1, P.L2, P.L3,
+             tuple(m.R_vb.ravel()), tuple(m.x_b_v))  # fmt: skip
     kin_jacobians(kin, q, P.L1, P.L2)
     return kin, arm, m
 
@@ -87,7 +89,7 @@ def _params(arm):
 def _arm_kin(arm, q, eta):
     p, m = _params(arm)
     kin = init_kinematics()
-    arm_pose(kin, p, q, eta)
+    arm_pose(kin, p, q, (eta[0], eta[1], 0.0), R_wv(eta[2]))  # a planar pose (D.1)
     arm_jacobians(kin, p, q)
     return kin, m
 

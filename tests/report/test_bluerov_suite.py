@@ -169,10 +169,11 @@ def test_two_thrusters_that_leave_a_wrench_unreachable_are_refused():
     sway and yaw at once; failed one after the other they can."""
     f = 'faults=[{kind="thruster_fail", thruster=1, start_s=2.0}, {kind="thruster_fail", ' \
         'thruster=2, start_s=2.5}]'
+    s = load_scenario_with_overrides("hull-cleaning", [f, "duration_s=0.5"])
     with pytest.raises(ValueError, match="faults: thrusters 1, 2 failed together"):
-        load_scenario_with_overrides("hull-cleaning", [f])
+        simulate(s)
     ok = f.replace("start_s=2.0}", "start_s=2.0, duration_s=0.2}")
-    assert len(load_scenario_with_overrides("hull-cleaning", [ok]).faults) == 2
+    assert simulate(load_scenario_with_overrides("hull-cleaning", [ok, "duration_s=0.5"])).complete
 
 
 def test_a_non_empty_out_is_refused_before_any_run(tmp_path, capsys):

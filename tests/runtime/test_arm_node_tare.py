@@ -14,6 +14,7 @@ from runtime_support import Peer
 
 from uvms.control import ticks
 from uvms.kernels import loop, records
+from uvms.kernels.rotation import heading
 from uvms.runtime.arm_node import ArmNode
 from uvms.runtime.clock import FakeClock
 from uvms.runtime.messages import FaultReset, JointState, MsgType, Odometry, WrenchStamped
@@ -59,7 +60,7 @@ def _node_first_tick(setup, cfg, sim):
     ps = sim.plant
     w = np.array(ps.w_meas)
     js = JointState(np.array(ps.q_meas), np.array(ps.q_dot))
-    odom = Odometry(np.array(ps.eta_meas), np.array(ps.eta_dot_meas), 0.0)
+    odom = Odometry(_planar(ps), _planar_rate(ps), 0.0)
     node.compute(0, js, (0, odom), (0, WrenchStamped(w[:3], w[3:], 0, 0, 0.0)))
     (u,) = [m.velocity for h, m in plant.received() if h.type == MsgType.ARM_CMD]
     return node, w, np.asarray(u)
@@ -145,7 +146,7 @@ def test_the_tare_is_warmed_up_with_the_ticks_argument_types(cfg, setups, monkey
     ps = sim.plant
     w = np.array(ps.w_meas)
     js = JointState(np.array(ps.q_meas), np.array(ps.q_dot))
-    odom = Odometry(np.array(ps.eta_meas), np.array(ps.eta_dot_meas), 0.0)
+    odom = Odometry(_planar(ps), _planar_rate(ps), 0.0)
     node.compute(0, js, (0, odom), (0, WrenchStamped(w[:3], w[3:], 0, 0, 0.0)))
     assert not node.tare_due  # the first tick tared
     node.compute(1, js, (0, odom), (0, WrenchStamped(w[:3], w[3:], 1, 0, 0.0)))
@@ -164,7 +165,7 @@ def test_a_bad_first_sample_is_not_taken_for_the_tare(cfg, setups):
     ps = sim.plant
     w = np.array(ps.w_meas)
     js = JointState(np.array(ps.q_meas), np.array(ps.q_dot))
-    odom = Odometry(np.array(ps.eta_meas), np.array(ps.eta_dot_meas), 0.0)
+    odom = Odometry(_planar(ps), _planar_rate(ps), 0.0)
     nan = np.full(3, np.nan)
     node.compute(0, js, (0, odom), (0, WrenchStamped(nan, w[3:], 0, 0, 0.0)))
     assert node.tare_due and np.all(node.st[0]["tare"] == 0.0)
@@ -172,3 +173,14 @@ def test_a_bad_first_sample_is_not_taken_for_the_tare(cfg, setups):
     node.compute(k, js, (k, odom), (k, WrenchStamped(w[:3], w[3:], 0, 1, k * tared.dt)))
     assert not node.tare_due
     np.testing.assert_allclose(node.st[0]["tare"], BIAS, rtol=0, atol=1e-9)
+
+
+def _planar(ps) -> np.ndarray:
+    """The planar pose (x, y, heading of D.1) of the plant record's measured navigation."""
+    R = ps.R_wv_meas
+    return np.array([ps.x_w_meas[0], ps.x_w_meas[1], heading(tuple(R))])
+
+
+def _planar_rate(ps) -> np.ndarray:
+    """(x_dot, y_dot, yaw rate) of the plant record's measured navigation."""
+    return np.array([ps.v_w_meas[0], ps.v_w_meas[1], ps.omega_w_meas[2]])

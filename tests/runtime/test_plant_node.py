@@ -34,7 +34,7 @@ def test_step_commanded_is_plant_step_with_the_nu_it_would_integrate(setup_1s):
     tau_total = tau + st.tau_E
     r = setup_1s.scenario.rov
     rov = Rov3Params(r.m, r.d_lin, r.d_quad)
-    nu = rk4_step(lambda x: rov3.nu_dot(rov, x, tau_total), st.nu, plant.dt)
+    nu = rk4_step(lambda x: rov3.nu_dot(rov, x, tau_total), st.nu[[0, 1, 5]], plant.dt)
     a = plant.step(st, u, tau, 0.031)
     b = plant.step_commanded(st, u, nu, 0.031)
     for name in ("q", "q_dot", "nu", "x_rigid_w", "tau_E6", "push_w", "eta", "eta_dot"):

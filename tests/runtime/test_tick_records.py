@@ -46,10 +46,10 @@ def test_the_arm_ticks_output_by_name_is_arm_step_fulls(setup_1s):
     out, R = np.zeros(ticks.ARM_OUT_SIZE), np.zeros(9)
     ticks.arm_tick(a, p, kin, q, np.zeros(3), w, ref, np.zeros(3), False, out, R)
     r = ticks.named(ref, ticks.REF)
-    got = arm_step_full(b[0], p[0], kin[0], q, (0.0, 0.0, 0.0), tuple(w.tolist()),
-                        tuple(r["x_w"]), tuple(r["x_dot_w"]), tuple(r["R_we"]),
-                        tuple(r["omega_w"]), r["f_d"], r["f_d_dot"], (0.0, 0.0, 0.0),
-                        False)  # fmt: skip
+    z3 = (0.0, 0.0, 0.0)
+    got = arm_step_full(b[0], p[0], kin[0], q, z3, z3, tuple(w.tolist()), tuple(r["x_w"]),
+                        tuple(r["x_dot_w"]), tuple(r["R_we"]), tuple(r["omega_w"]), r["f_d"],
+                        r["f_d_dot"], z3, False)  # fmt: skip
     e_x_r, e_f_z, ori, dls, limited, cond, scale, R_wr = got
     o = ticks.named(out, ticks.ARM_OUT)
     assert tuple(o["e_x_r"]) == e_x_r and o["e_f_z"] == e_f_z and o["ori_err"] == ori

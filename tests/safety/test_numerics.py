@@ -29,7 +29,7 @@ def test_absurd_magnitude_stops_the_run_naming_the_quantity(engine):
     assert not r.complete
     m = UNSTABLE.match(r.stop_reason)
     assert m, r.stop_reason
-    assert m[2].startswith("emulated ROV velocity nu reached ")
+    assert m[2].startswith("vehicle body velocity nu reached ")
     assert m[2].endswith("> stability.max_speed = 100")
     t_stop = float(m[1])
     assert 0.0 < t_stop < 3.0 and r.t[-1] <= t_stop
@@ -39,7 +39,7 @@ def test_absurd_magnitude_stops_the_run_naming_the_quantity(engine):
 
 @pytest.mark.parametrize(
     ("field", "what"),
-    [("nu", "emulated ROV velocity nu is not finite"), ("q", "joint angles q is not finite")],
+    [("nu", "vehicle body velocity nu is not finite"), ("q", "joint angles q is not finite")],
 )
 def test_nan_is_caught_at_the_plant_step_it_appears(monkeypatch, field, what):
     """NaN put into the state after plant tick 1234 (t = 1.234 s, between arm ticks): the run
@@ -50,8 +50,8 @@ def test_nan_is_caught_at_the_plant_step_it_appears(monkeypatch, field, what):
 
     step = plant_step.py_func
 
-    def poisoned(ps, kin, p, pushes, noise, u, tau, t_next):
-        step(ps, kin, p, pushes, noise, u, tau, t_next)
+    def poisoned(ps, kin, p, pushes, noise, u, tau, thr_u, t_next):
+        step(ps, kin, p, pushes, noise, u, tau, thr_u, t_next)
         if round(t_next / p.d.dt) == 1234:
             getattr(ps, field)[0] = np.nan
 

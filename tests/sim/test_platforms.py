@@ -103,7 +103,7 @@ def test_the_position_law_of_a_4_joint_arm_gives_the_tool_velocity_asked():
     k = build_params(s, arm, mounting_of(s))
     kin = init_kinematics()
     q = np.ascontiguousarray(k.q_star)
-    arm_pose(kin, k.p, q, (0.0, 0.0, 0.0), (1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0))
+    arm_pose(kin, k.p, q, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0))
     arm_jacobians(kin, k.p, q)
     v = (0.02, -0.01, 0.015)
     u, dls, cond = position_solve(kin, v, 4, 0.02, 0.02)

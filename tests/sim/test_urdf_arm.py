@@ -160,9 +160,9 @@ def test_a_scenario_file_with_a_relative_urdf_runs_from_the_command_line(tmp_pat
 
 def test_arms_the_loop_does_not_take_are_refused_naming_the_field():
     s = _elbow_scenario()
-    five = from_urdf(ELBOW, base_link="base_link", tip_link="l5")
-    with pytest.raises(ValueError, match="arm: a UrdfArm of 5 joints"):
-        simulate(s, arm=five)
+    two = from_urdf(ELBOW, base_link="base_link", tip_link="l2")
+    with pytest.raises(ValueError, match="arm: a UrdfArm of 2 joints"):
+        simulate(s, arm=two)  # three joints at least place the tool point
     no_wrist = from_urdf(ELBOW, base_link="base_link", tip_link="tool_link")
     with pytest.raises(ValueError, match='arm.law: "decoupled"'):
         simulate(s, arm=no_wrist)  # the decoupled law needs the wrist centre

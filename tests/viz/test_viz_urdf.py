@@ -167,9 +167,17 @@ def test_zebra_zero_page_has_no_urdf_links(short_run, tmp_path):
 
 
 def _with_columns(result, **cols):
-    names = result.names + tuple(cols)
-    data = np.column_stack([result.data, *cols.values()])
-    return dataclasses.replace(result, data=data, names=names)
+    """result with the columns cols set (every run logs veh_z, veh_roll, veh_pitch: 0 for a
+    planar vehicle), added where it has none."""
+    names = list(result.names)
+    data = result.data.copy()
+    for name, v in cols.items():
+        if name in names:
+            data[:, names.index(name)] = v
+        else:
+            names.append(name)
+            data = np.column_stack([data, v])
+    return dataclasses.replace(result, data=data, names=tuple(names))
 
 
 def test_vehicle_pose_is_the_6dof_rpy_pose():

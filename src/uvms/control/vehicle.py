@@ -90,7 +90,7 @@ class VehicleController:
         f_v, _ = tau_e(kin_kernels.mat9(k["R_vp"]), kin_kernels.vec3(k["x_p_v"]),
                        tuple(float(x) for x in w))  # (4.51): the measured force in v  # fmt: skip
         v = new[0]
-        out = VehicleOutput(np.array(v["tau"]), np.array(v["eta_ref"]), float(v["mu"]),
+        out = VehicleOutput(np.array(v["tau"])[[0, 1, 5]], np.array(v["eta_ref"]), float(v["mu"]),
                             bool(v["moving"]), np.array(f_v), bool(v["nav_invalid"]),
                             bool(v["tau_limited"]))  # fmt: skip
         return new, out

@@ -2,20 +2,21 @@
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 
 from uvms.kernels.orientation import wrap_angle
+from uvms.kernels.rotation import heading
 from uvms.tasks import Reference
 
 __all__ = ["VehicleInputs", "VehicleOutput", "heading_of"]
 
 
 def heading_of(R_wv_: np.ndarray) -> float:
-    """Heading phi (rad) of D.1 of a vehicle orientation (3, 3), its rotation about z only."""
-    return float(wrap_angle(math.atan2(R_wv_[1, 0], R_wv_[0, 0]) + math.pi / 2))
+    """Heading phi (rad, wrapped) of D.1 of a vehicle orientation (3, 3)
+    (:func:`uvms.kernels.rotation.heading`)."""
+    return float(wrap_angle(heading(tuple(float(v) for v in np.ravel(R_wv_)))))
 
 
 class VehicleInputs(NamedTuple):
@@ -33,7 +34,8 @@ class VehicleInputs(NamedTuple):
 
 
 class VehicleOutput(NamedTuple):
-    """tau: (3,) control (N, N, N m) in v (6.7). eta_ref: (3,) reference (4.58).
+    """tau: (3,) control (X, Y, N: N, N, N m) in v (6.7) of the planar vehicle (the kernel's
+    6-vector's planar part). eta_ref: (3,) reference (4.58).
     mu: filtered heading offset (rad). moving: Gamma of (6.5). f_v: (3,) measured force in v.
     nav_invalid: navigation was not finite or stale: tau is zero, integrators frozen
     (:attr:`uvms.faults.Fault.NAV_INVALID`). tau_limited: ``vehicle.tau_max`` cut tau."""

@@ -66,6 +66,7 @@ from uvms.kernels.orientation import wrap_angle
 from uvms.kernels.reaction import tau_e
 from uvms.kernels.records import codes
 from uvms.kernels.rotation import R_wv as R_wv_of
+from uvms.kernels.rotation import heading
 from uvms.kernels.rov6 import pose_step, rk4_nu6
 from uvms.kernels.sensor import SensorState, sensor_init, sensor_step
 from uvms.kernels.thrusters import command_to_thrust, thrust_lag, thrust_wrench
@@ -272,9 +273,8 @@ def _move_vehicle(ps, p, tau_all, current):
     put9(ps.R_wv, R_n)
     put3(ps.v_w, mv(R_n, (nu[0], nu[1], nu[2])))
     put3(ps.omega_w, mv(R_n, (nu[3], nu[4], nu[5])))
-    phi = math.atan2(R_n[4], R_n[1])  # the heading of D.1: the front y_v's direction
     ps.eta[0], ps.eta[1] = x_n[0], x_n[1]
-    ps.eta[2] += wrap_angle(phi - ps.eta[2])  # unwrapped
+    ps.eta[2] += wrap_angle(heading(R_n) - ps.eta[2])  # the heading of D.1, unwrapped
 
 
 @kernel(inline=True)

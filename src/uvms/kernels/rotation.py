@@ -31,6 +31,7 @@ from uvms.kernels.linalg import mtm
 
 __all__ = [
     "R_wv",
+    "heading",
     "axis_rotation",
     "rpy_to_rot",
     "rot_to_rpy",
@@ -56,6 +57,14 @@ def R_wv(phi):
     """
     sp, cp = math.sin(phi), math.cos(phi)
     return (sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0)
+
+
+@kernel
+def heading(R):
+    """The heading phi (rad, in (-pi/2, 3pi/2]) of D.1 of the rotation R (9-tuple): its yaw
+    of (B.3) plus pi/2, so that ``R = R_wv(phi) Ry(roll) Rx(pitch)`` (the inverse of D.1 for
+    a rotation about z alone)."""
+    return math.atan2(R[3], R[0]) + math.pi / 2
 
 
 @kernel

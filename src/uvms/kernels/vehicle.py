@@ -60,7 +60,7 @@ from uvms.kernels.orientation import wrap_angle
 from uvms.kernels.pid import PidState, pid_step
 from uvms.kernels.reaction import tau_e
 from uvms.kernels.rotation import R_wv as R_heading
-from uvms.kernels.rotation import rotation_log
+from uvms.kernels.rotation import heading, rotation_log
 from uvms.kernels.rov6 import restoring
 from uvms.kernels.thrusters import allocate, allocation_pinv, thrust_to_command
 from uvms.scenarios.schema import N_THRUSTERS
@@ -109,7 +109,7 @@ def init_vehicle_state(hysteresis: bool = False) -> np.record:
 def heading_reference(ref_R, R_be_star, R_vb, phi_prev, phi_set):
     """phi* (rad) of (4.49): the heading that puts the tool's rotation at R_be*."""
     Rs = mm(mm(ref_R, tr(R_be_star)), tr(R_vb))  # R_wv* = R_we^d R_be*^T R_vb^T
-    phi = wrap_angle(math.atan2(Rs[3], Rs[0]) + math.pi / 2)
+    phi = wrap_angle(heading(Rs))
     if phi_set != 0.0:
         phi = phi_prev + wrap_angle(phi - phi_prev)
     return phi
@@ -138,9 +138,9 @@ def vehicle_step(st, p, kin, x_w, R_wv, w, ref_x, ref_R):
     st.nav_invalid = 0.0
     R = mat9(R_wv)
     x0, x1, x2 = x_w[0], x_w[1], x_w[2]
-    heading = math.atan2(R[4], R[1])  # phi of D.1: the front y_v's direction in the plane
+    phi_v = wrap_angle(heading(R))  # phi of D.1
     if st.phi_set == 0.0:
-        st.phi_prev = heading
+        st.phi_prev = phi_v
         st.phi_set = 1.0
     R_vb = mat33(p.mount.R_vb)
     phi = heading_reference(ref_R, mat9(p.d.R_be_star), R_vb, st.phi_prev, 1.0)
@@ -164,7 +164,7 @@ def vehicle_step(st, p, kin, x_w, R_wv, w, ref_x, ref_R):
         phi_f = math.atan2(f_v[0], -f_v[1])  # the force's source, from the front +y_v
         # the source's angle in w relative to phi*: (4.52) at the instant the force appears,
         # and it settles facing the force, not half-way (docs/errata.md item 8)
-        mu_raw = wrap_angle(heading + phi_f - phi)
+        mu_raw = wrap_angle(phi_v + phi_f - phi)
     if v.alignment:
         a = p.d.align_a
         st.mu = a * st.mu + (1.0 - a) * mu_raw  # H(s) (4.52), exact ZOH

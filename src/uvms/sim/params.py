@@ -47,7 +47,7 @@ from uvms.scenarios.schema import (
 )
 from uvms.tasks import task_from_spec
 from uvms.vehicles.model import vehicle_model
-from uvms.vehicles.thrusters import bluerov2_heavy_thrusters
+from uvms.vehicles.thrusters import ThrusterParams, allocation_pinv, bluerov2_heavy_thrusters
 
 __all__ = [
     "Derived",
@@ -64,8 +64,29 @@ __all__ = [
     "build_plant",
     "qdd_max_of",
     "ArmGeom",
+    "check_thruster_faults",
     "platform_records",
 ]
+
+def check_thruster_faults(s: Scenario, layout: ThrusterParams) -> None:
+    """Raise ``ValueError`` naming ``faults`` when the thrusters of ``s``'s ``thruster_fail``
+    faults that are failed together (at some fault's start) leave a wrench the others cannot
+    produce (the allocation's B W B^T singular, :func:`uvms.vehicles.thrusters.allocation_pinv`)."""
+    thr = [f for f in s.faults if f.kind == "thruster_fail"]
+    for f in thr:  # the set failed together is largest at some fault's start
+        alive = np.ones(layout.n)
+        for g in thr:
+            if g.start_s <= f.start_s < g.start_s + g.duration_s:
+                alive[g.thruster - 1] = 0.0
+        try:
+            allocation_pinv(layout, alive)
+        except ValueError:
+            dead = ", ".join(str(i + 1) for i in np.flatnonzero(alive == 0.0))
+            raise ValueError(
+                f"faults: thrusters {dead} failed together (at {f.start_s:g} s) leave a wrench "
+                "the others cannot produce"
+            ) from None
+
 
 def platform_records(rov: RovSpec, thrusters: ThrusterSpec) -> dict[str, object]:
     """The vehicle's part of the parameter record: ``rov_model`` (:func:`vehicle_model`),
@@ -306,6 +327,7 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
     n_arm, n_veh = round(s.arm.period_s / dt), round(s.vehicle.period_s / dt)
     n_ticks = round(s.duration_s / dt)
     cp = _chain_of(s, arm)  # the named errors first (joint counts, law, orientation)
+    check_thruster_faults(s, bluerov2_heavy_thrusters(time_constant_s=s.thrusters.time_constant_s))
     q0, eta0, T_we0, _, q_star = run_start(s, arm, mounting)
     surface = build_surface(s.surface)
     sensor = sensor_params(s)
