@@ -23,6 +23,7 @@ from uvms import __version__
 from uvms.outputs import OutputDir, out_dir_arg, write_extras, write_scenario
 from uvms.runs import (
     Progress,
+    check_plant,
     plant_arg,
     reproduce_cases,
     simulate_cli,
@@ -70,6 +71,7 @@ def _list(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     scenario = load_scenario_arg(args.scenario, args.set)
+    check_plant(scenario, args.plant)
     how = " ".join(["uvms run", args.scenario] + [f"--set {a}" for a in args.set]
                    + plant_arg(args))  # fmt: skip
     with OutputDir(args.out, args.force, how) as output:
@@ -216,7 +218,7 @@ def build_parser() -> argparse.ArgumentParser:
     force_help = "write into a non-empty --out (replacing the files of an earlier run)"
     engines = ("auto", "compiled", "python")
     engine_help = (
-        "auto (default): the compiled numba loop where the scenario allows, else python; "
+        "auto (default): the compiled numba loop (a scenario it cannot run is refused); "
         "python: the same kernels with the JIT off (slow; for stepping through in a debugger)"
     )
     p = sub.add_parser("run", help="run one scenario: signals.csv, scenario.toml, figures")

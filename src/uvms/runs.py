@@ -12,7 +12,9 @@ from uvms.outputs import OutputDir, write_scenario
 from uvms.scenarios import Scenario
 from uvms.usage import UsageError
 
-__all__ = ["Progress", "simulate_cli", "stopped_early", "plant_arg", "reproduce_cases"]
+__all__ = [
+    "Progress", "simulate_cli", "stopped_early", "plant_arg", "check_plant", "reproduce_cases",
+]  # fmt: skip
 
 
 class Progress:
@@ -47,6 +49,16 @@ class Progress:
 def plant_arg(args: argparse.Namespace) -> list[str]:
     """The ``--plant`` of a command line that reproduces the run (none for the default)."""
     return [] if args.plant == "internal" else [f"--plant {args.plant}"]
+
+
+def check_plant(scenario: Scenario, plant: str) -> None:
+    """:class:`UsageError` naming ``--plant`` when it cannot run ``scenario``
+    (:func:`uvms.sim.engine.unsupported_plant`): before any output is written."""
+    from uvms.sim.engine import unsupported_plant
+
+    reason = unsupported_plant(scenario, plant)
+    if reason is not None:
+        raise UsageError(f"--plant: {scenario.name}: {reason}")
 
 
 def simulate_cli(
@@ -107,6 +119,8 @@ def reproduce_cases(
     scenario.toml (``HOW --only NAME``). Exit 0 when every claim holds and every run ends."""
     from uvms.report.reproduce import write_reproduction
 
+    for scenario in scenarios.values():
+        check_plant(scenario, args.plant)
     with OutputDir(args.out, args.force, how_all) as output:
         out = output.out
         results = {}

@@ -97,12 +97,12 @@ SIGNALS: dict[str, tuple[str, str]] = {
     "veh_roll": ("rad", "vehicle roll, about its front axis y_v"),
     "veh_pitch": ("rad", "vehicle pitch, about its starboard axis x_v"),
     "veh_ref_z": ("m", "vehicle height reference (4.48)"),
-    "veh_w": ("m/s", "vehicle body velocity along z_v (up)"),
-    "veh_p": ("rad/s", "vehicle body angular velocity about x_v"),
-    "veh_q": ("rad/s", "vehicle body angular velocity about y_v"),
-    "veh_tau_z": ("N", "vehicle control tau along z_v, about x_v, about y_v"),
-    "veh_tau_roll": ("N m", ""),
-    "veh_tau_pitch": ("N m", ""),
+    "veh_w": ("m/s", "vehicle body velocity nu along z_v (up)"),
+    "veh_p": ("rad/s", "vehicle body angular velocity nu about x_v (starboard: the pitch rate)"),
+    "veh_q": ("rad/s", "vehicle body angular velocity nu about y_v (front: the roll rate)"),
+    "veh_tau_z": ("N", "vehicle control tau along z_v"),
+    "veh_tau_roll": ("N m", "vehicle control tau about the front y_v (roll)"),
+    "veh_tau_pitch": ("N m", "vehicle control tau about the starboard x_v (pitch)"),
     # thrusters (rov.actuation = "thrusters"); 0 otherwise
     **{
         f"thr_{i}": ("1", "normalised thruster command in [-1, 1]" if i == 1 else "")

@@ -2,7 +2,7 @@
 BlueROV2 in 6 DOF, read back with the mcap reader and compared with the case's signals.csv.
 
 The vehicle's pose is written out here independently: ``R_wv = Rz(phi - pi/2) Ry(roll)
-Rx(pitch)`` (phi the heading of D.1, signals6), origin (veh_x, veh_y, veh_z); the tool tip
+Rx(pitch)`` (phi the heading of D.1, uvms.signals), origin (veh_x, veh_y, veh_z); the tool tip
 composed from the /tf chain (Pinocchio's kinematics of the Alpha 5's URDF) must be the run's
 logged rigid tip.
 """

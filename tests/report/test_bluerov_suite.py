@@ -1,9 +1,9 @@
 """``uvms reproduce --suite bluerov``: the built-in BlueROV2 scenarios through the thesis's
 claim and report code, with its fault, case-file and sweep options.
 
-The runs here are shortened to 11.5 s (``--set duration_s=11.5``: the claims' window is from
-the force ramp's end + 1 s, 3 s, to the path's end or the run's); the full 32 s suite is the
-command line's default.
+The runs here are shortened to 12 s (``--set duration_s=12``: the claims' window is the
+path's, from 11 s, to the path's end or the run's); the full 32 s suite is the command line's
+default.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from uvms.sim import simulate
 from uvms.suites.bluerov import CASES, SWEEP_CURRENTS, SWEEP_SETS, UNTIL_END_S, case_scenarios
 from uvms.usage import UsageError
 
-SHORT = ["--set", "duration_s=11.5"]
+SHORT = ["--set", "duration_s=12"]
 
 
 def _csv(path):
@@ -55,7 +55,7 @@ def test_the_report_quotes_the_claims_measured_on_the_same_run(tmp_path):
     out = tmp_path / "o"
     args = ["reproduce", "--suite", "bluerov", "--out", str(out), "--only", "pipe-inspection"]
     assert main([*args, *SHORT]) == 0
-    s = load_scenario_with_overrides("pipe-inspection", ["duration_s=11.5"])
+    s = load_scenario_with_overrides("pipe-inspection", ["duration_s=12"])
     r = simulate(s)
     head, data = _csv(out / "pipe-inspection" / "signals.csv")
     np.testing.assert_array_equal(data[:, head.index("veh_roll")], r["veh_roll"])

@@ -92,3 +92,25 @@ def test_page_is_reproducible(short_run, page, tmp_path):
 def test_not_a_zebra_zero_is_refused(short_run, tmp_path):
     with pytest.raises(ValueError, match="arm"):
         write_replay(short_run, tmp_path / "x.html", arm=object())
+
+
+def test_the_bluerov2_replay_draws_the_alpha_5_where_the_run_put_its_tool(tmp_path):
+    """hull-cleaning's replay (the arm, its mount and the vehicle from the scenario): the
+    BlueROV2's hull is drawn, and the tool frame at each key is the logged rigid tool point
+    (ee_rigid_*), so the Alpha 5's chain, its mount and the 6-DOF pose agree."""
+    from uvms.scenarios import load_scenario_with_overrides
+    from uvms.sim import simulate
+
+    r = simulate(load_scenario_with_overrides("hull-cleaning", ["duration_s=4"]))
+    text = write_replay(r, tmp_path / "replay.html").read_text(encoding="utf-8")
+    data = json.loads(DATA.search(text).group(1))
+    commands = [umsgpack.unpackb(base64.b64decode(c)) for c in data["commands"]]
+    (hull,) = [c for c in commands if c["type"] == "set_object" and c["path"] == "/uvms/vehicle/hull"]
+    kinds = {g["type"] for g in hull["object"]["geometries"]}
+    assert kinds == {"BoxGeometry"}  # the BlueROV2's frame, not the Nomad's cylinder
+    pos = _tracks(commands, "tool")[".position"]
+    assert len(pos) == len(data["t"]) > 40
+    for key, t in zip(pos, data["t"], strict=True):
+        i = r.at(t)
+        want = [r["ee_rigid_x"][i], r["ee_rigid_y"][i], r["ee_rigid_z"][i]]
+        np.testing.assert_allclose(key["value"], want, atol=2e-6)

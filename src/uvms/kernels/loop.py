@@ -219,9 +219,10 @@ def log_row(row, st, p, t, ref_x, e_x_r, e_f_z, ori, f_d, dls, limited, sat, con
         row[C_RIGID + j] = ps.x_rigid_w[j]
         row[C_PUSH + j] = ps.push_w[j]
         row[C_NU_ZRP + j] = ps.nu[2 + j]
-        row[C_TAU_ZRP + j] = vs.tau[2 + j]
     row[C_NU], row[C_NU + 1], row[C_NU + 2] = ps.nu[0], ps.nu[1], ps.nu[5]
     row[C_TAU], row[C_TAU + 1], row[C_TAU + 2] = vs.tau[0], vs.tau[1], vs.tau[5]
+    z = C_TAU_ZRP  # veh_tau_z, veh_tau_roll (about y_v: M), veh_tau_pitch (about x_v: K)
+    row[z], row[z + 1], row[z + 2] = vs.tau[2], vs.tau[4], vs.tau[3]
     n = ps.q.shape[0]
     for j in range(6):  # an arm of fewer joints logs the others as 0
         row[C_Q + j] = ps.q[j] if j < n else 0.0

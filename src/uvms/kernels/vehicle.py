@@ -8,7 +8,8 @@ phi* of (4.49) plus the alignment's offset mu (4.57), at the point (4.48); the e
 in v (4.59): the position's ``R_wv^T (x* - x_w)`` and the attitude's rotation vector of
 ``R_wv^T R_wv*`` (rad, about x_v, y_v, z_v). The PID (6.7) acts on (x_v, y_v, yaw) with
 ``vehicle.gains`` (the thesis's) and on (z_v, roll about x_v, pitch about y_v) with
-``vehicle.heave_roll_pitch_gains`` (0 for the planar thesis, whose other axes do not move).
+``vehicle.heave_roll_pitch_gains`` (0 for the planar thesis, whose other axes do not move);
+roll is about the front y_v, pitch about the starboard x_v (the thesis's vehicle frame).
 
 State: :class:`VehicleState` (record via :func:`init_vehicle_state`): ``tau`` (6,) the held
 control [X, Y, Z; K, M, N] (N, N m, frame v); ``eta_ref`` (3,) the planar reference (4.58)
@@ -182,9 +183,9 @@ def vehicle_step(st, p, kin, x_w, R_wv, w, ref_x, ref_R):
     )
     T = v.period_s
     tau = pid_step(st.pid, g.kp, g.ki, g.kd, lim, (e_x[0], e_x[1], e_R[2]), T)  # (6.7)
-    g = v.heave_roll_pitch_gains
-    tz = pid_step(st.pid_zrp, g.kp, g.ki, g.kd, _INF3, (e_x[2], e_R[0], e_R[1]), T)
-    t6 = (tau[0], tau[1], tz[0], tz[1], tz[2], tau[2])
+    g = v.heave_roll_pitch_gains  # roll about the front y_v, pitch about the starboard x_v
+    tz = pid_step(st.pid_zrp, g.kp, g.ki, g.kd, _INF3, (e_x[2], e_R[1], e_R[0]), T)
+    t6 = (tau[0], tau[1], tz[0], tz[2], tz[1], tau[2])  # [X, Y, Z; K (x_v), M (y_v), N]
     if v.restoring_feedforward:  # g(R_wv) of (3.1): weight and buoyancy cancelled
         r = restoring(p.rov_model, R)
         t6 = (t6[0] + r[0], t6[1] + r[1], t6[2] + r[2], t6[3] + r[3], t6[4] + r[4],

@@ -6,8 +6,10 @@ as the thesis's claims (:func:`uvms.report.claims.evaluate_claims`,
 Each case (any scenario with a force task on a surface) gets four claims, their bounds written
 once in :func:`platform_claims`:
 
-- force band: from the force ramp's end + 1 s to the path's end (``task.timing.t_end_s``),
-  the force error along the control frame's force axis (``ef_z``) stays within 10 % of f_d;
+- force band: while the tool moves along the surface (from the path's start,
+  ``task.timing.t_start_s``, and at least 1 s after the force ramp's end, to the path's end
+  ``task.timing.t_end_s``), the force error along the control frame's force axis (``ef_z``)
+  stays within 10 % of f_d;
 - path error: the rigid tool point's tangential error (``ep_x``, ``ep_y``, control frame) in
   that window is at most 10 mm;
 - attitude: the vehicle's roll and pitch stay within 3 deg over the whole run;
@@ -37,9 +39,10 @@ _BOUND = "suite bound"
 
 
 def _window(r: Result) -> np.ndarray:
-    """Rows from the force ramp's end + 1 s to the path's end, (n,) bool."""
-    s = r.scenario
-    return (r.t >= s.task.force_ramp_s + 1.0) & (r.t <= s.task.timing.t_end_s)
+    """Rows while the tool moves along the surface (module docstring), (n,) bool."""
+    tk = r.scenario.task
+    start = max(tk.force_ramp_s + 1.0, tk.timing.t_start_s)
+    return (r.t >= start) & (r.t <= tk.timing.t_end_s)
 
 
 def _stopped(r: Result, tol: str) -> Measured | None:

@@ -430,11 +430,12 @@ class VehicleSpec:
     is invalid: tau = 0, integrators frozen, NAV_INVALID (docs/safety.md).
 
     A 6-DOF vehicle (``rov.model = "bluerov2_heavy"``) also controls its depth and attitude:
-    ``heave_roll_pitch_gains`` the PID (6.6) on (z_v, the rotation about x_v, about y_v) of the
-    error in v (0 for the planar thesis: those axes do not move); the reference attitude is
-    level (roll and pitch 0) at the heading of (4.49). ``restoring_feedforward``: add g(R_wv) of
-    (3.1), cancelling weight and buoyancy. ``contact_feedforward``: subtract the measured
-    contact wrench tau_E (4.51), so the vehicle holds its place against the press.
+    ``heave_roll_pitch_gains`` the PID (6.6) on (z_v, roll about the front y_v, pitch about the
+    starboard x_v) of the error in v (0 for the planar thesis: those axes do not move); the
+    reference attitude is level (roll and pitch 0) at the heading of (4.49).
+    ``restoring_feedforward``: add g(R_wv) of (3.1), cancelling weight and buoyancy.
+    ``contact_feedforward``: subtract the measured contact wrench tau_E (4.51), so the
+    vehicle holds its place against the press.
     """
 
     period_s: float = 0.14

@@ -14,9 +14,24 @@ from uvms.arms.zebra_zero import ZebraZero
 from uvms.frames import Mounting
 from uvms.scenarios.schema import Scenario
 
-__all__ = ["ENGINES", "unsupported_option", "resolve_engine"]
+__all__ = ["ENGINES", "PLANTS", "unsupported_option", "unsupported_plant", "resolve_engine"]
 
 ENGINES = ("auto", "compiled", "python")
+PLANTS = ("internal", "mujoco")
+
+
+def unsupported_plant(s: Scenario, plant: str) -> str | None:
+    """Why ``plant`` cannot run ``s`` ("plant: ..."), or None. The MuJoCo plant's model is the
+    thesis's Nomad: a 6-DOF vehicle (``rov.actuation`` other than "nomad") has none yet."""
+    if plant not in PLANTS:
+        return f"plant: expected one of {', '.join(PLANTS)}, got {plant!r}"
+    if plant == "mujoco" and s.rov.actuation != "nomad":
+        return (
+            f'plant: the MuJoCo plant models the thesis\'s Nomad (rov.actuation = "nomad"); '
+            f"this scenario's vehicle is the 6-DOF {s.rov.model} actuated by "
+            f'{s.rov.actuation!r}, which has no MuJoCo model yet (use plant = "internal")'
+        )
+    return None
 
 
 def unsupported_option(s: Scenario, arm: Arm | None, mounting: Mounting | None) -> str | None:

@@ -30,7 +30,7 @@ from uvms.kernels import loop
 from uvms.kernels.jit import jit_disabled
 from uvms.scenarios.schema import Scenario
 from uvms.signals import SIGNALS
-from uvms.sim.engine import resolve_engine
+from uvms.sim.engine import resolve_engine, unsupported_plant
 from uvms.sim.params import (
     build_params,
     build_plant,
@@ -106,22 +106,15 @@ def _scenario_of(scenario: object) -> Scenario:
         "scenario: expected a uvms.scenarios.Scenario, a built-in scenario's name "
         f"(e.g. 'line-contact') or the path of a .toml file, got {type(scenario).__name__}"
     )
-PLANTS = ("internal", "mujoco")
 
 
 def _other_plant(plant, scenario, progress, arm, mounting) -> Result:  # noqa: ANN001
     """A run on a plant other than the internal one (see :func:`simulate`)."""
-    if plant not in PLANTS:
-        raise ValueError(f"plant: expected one of {', '.join(PLANTS)}, got {plant!r}")
+    reason = unsupported_plant(scenario, plant)
+    if reason is not None:
+        raise ValueError(reason)
     import importlib.util
 
-    if scenario.rov.actuation != "nomad":
-        raise ValueError(
-            f"plant: the MuJoCo plant models the thesis's Nomad (rov.actuation = \"nomad\"); "
-            f"this scenario's vehicle is the 6-DOF {scenario.rov.model} actuated by "
-            f"{scenario.rov.actuation!r}, which has no MuJoCo model yet (use plant = "
-            '"internal")'
-        )
     if importlib.util.find_spec("mujoco") is None:
         raise ValueError("plant: mujoco needs the mujoco package (pip install 'uvms[mujoco]')")
     from uvms.sim.mujoco_run import simulate_mujoco
