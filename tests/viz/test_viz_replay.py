@@ -105,7 +105,9 @@ def test_the_bluerov2_replay_draws_the_alpha_5_where_the_run_put_its_tool(tmp_pa
     text = write_replay(r, tmp_path / "replay.html").read_text(encoding="utf-8")
     data = json.loads(DATA.search(text).group(1))
     commands = [umsgpack.unpackb(base64.b64decode(c)) for c in data["commands"]]
-    (hull,) = [c for c in commands if c["type"] == "set_object" and c["path"] == "/uvms/vehicle/hull"]
+    (hull,) = [
+        c for c in commands if c["type"] == "set_object" and c["path"] == "/uvms/vehicle/hull"
+    ]
     kinds = {g["type"] for g in hull["object"]["geometries"]}
     assert kinds == {"BoxGeometry"}  # the BlueROV2's frame, not the Nomad's cylinder
     pos = _tracks(commands, "tool")[".position"]
