@@ -28,8 +28,10 @@ declarations (:data:`REF_X`, :data:`OUT_E_F_Z`, ...), and Python reads them by n
   ``out`` (a :class:`TickReference`: x_w, x_dot_w, R_we, omega_w, f_d, f_d_dot, all in w;
   :func:`uvms.kernels.tasks.task_reference`, :func:`~uvms.kernels.tasks.force_reference`).
 - ``kinematics(kin, p, q, eta)``: the tick's poses and Jacobians at q (n,) rad, eta (3,) the
-  planar vehicle's pose (x, y m, heading rad of D.1; the runtime runs the planar platform)
-  (:func:`~uvms.kernels.kinematics.arm_pose`, :func:`~uvms.kernels.kinematics.arm_jacobians`).
+  planar vehicle's pose (x, y m, heading rad of D.1)
+  (:func:`~uvms.kernels.kinematics.arm_pose`, :func:`~uvms.kernels.kinematics.arm_jacobians`);
+  ``kinematics_pose(kin, p, q, x_w, R_wv)`` the same at the full pose x_w (3,) m, R_wv (9,)
+  row-major (any platform: the runtime's nodes).
 - ``arm_tick(st, p, kin, q, eta_dot, w, ref, normal_w, has_normal, out, R_wr)``:
   :func:`uvms.kernels.arm.arm_step_full` on the ArmState ``st`` (in place) at the kinematics
   ``kin`` (of ``kinematics`` at the same q), with the reference ``ref`` as ``reference_at``
@@ -40,23 +42,28 @@ declarations (:data:`REF_X`, :data:`OUT_E_F_Z`, ...), and Python reads them by n
 - ``vehicle_tick(st, p, kin, eta, w, ref, nav_t=0, t=0)``:
   :func:`uvms.kernels.vehicle.nav_check` (navigation stamped nav_t at t, s) then
   :func:`uvms.kernels.vehicle.vehicle_step` on the VehicleState ``st`` (in place), at the
-  tick's kinematics (``kinematics``: R_vp and the manipulability w at the joints).
+  tick's kinematics (``kinematics``: R_vp and the manipulability w at the joints); then, for
+  ``rov.actuation = "thrusters"``, :func:`uvms.kernels.vehicle.allocate_thrusters` (st.tau
+  to st.thr_u), as ``controller_tick``. ``vehicle_pose_tick(st, p, kin, x_w, R_wv, w, ref,
+  nav_t, t)``: the same at the full measured pose x_w (3,) m, R_wv (9,) row-major.
 - ``health_tick(st, p, w, saturated, count, t_sample, t)``: the measurements' health
   (:func:`uvms.kernels.health.arm_health`) on the ArmState ``st`` before ``arm_tick``: w (6,)
   the sample, saturated (6,) its flags, count its counter, t_sample its time, t the tick's
   time (s).
-- ``arm_node_tick(st, con, vst, p, kin, q, eta, eta_meas, eta_dot, nav_t, w, saturated,
-  count, t_sample, t, veh_tick, start_due, tare_due, ref, out, R_wr)``: the runtime arm
-  node's whole tick in one call (each call costs the 7 ms loop about 1 us of typing its
-  arguments): the arm part of :func:`uvms.kernels.loop.controller_tick`, kernel for kernel
-  and in its order (see the entry's docstring), with the controllers' start of
+- ``arm_node_tick(st, con, vst, p, kin, q, x_pose, R_pose, x_meas, R_meas, v_w, omega_w,
+  nav_t, w, saturated, count, t_sample, t, veh_tick, start_due, tare_due, ref, out, R_wr)``:
+  the runtime arm node's whole tick in one call (each call costs the 7 ms loop about 1 us of
+  typing its arguments): the arm part of :func:`uvms.kernels.loop.controller_tick`, kernel for
+  kernel and in its order (see the entry's docstring), with the controllers' start of
   :func:`uvms.kernels.loop.start_controllers` on the first good sample. Returns whether that
   start was taken this tick.
 - ``vehicle_contact_tick(st, p, kin, eta, w, x_ref, normal_w, R_ref, nav_t, t)``: the vehicle
   tick under the contact coordination, as ``controller_tick`` makes it: ``nav_check``, then
   ``vehicle_step`` on the reference (4.48) from the measured contact
   (:func:`uvms.kernels.vehicle.contact_reference` of the coordination's x_ref, estimated
-  outward normal normal_w (w) and R_ref (9,), row-major R_we^d).
+  outward normal normal_w (w) and R_ref (9,), row-major R_we^d);
+  ``vehicle_contact_pose_tick(st, p, kin, x_w, R_wv, w, x_ref, normal_w, R_ref, nav_t, t)``
+  the same at the full measured pose.
 - ``tare_tick(st, p, kin, w, out)``: the sensor's tare at the kinematics' pose
   (:func:`uvms.kernels.tool.tare`, into st.tare); ``contact_wrench_tick(st, p, kin, w, out)``:
   the reading w (6,) less the tool's weight and buoyancy and the tare, into out (6,).
@@ -83,12 +90,13 @@ from uvms.kernels.frames import FRAME_SURFACE
 from uvms.kernels.health import arm_health
 from uvms.kernels.jit import entry, kernel
 from uvms.kernels.kinematics import arm_jacobians, arm_pose, mat9, vec3
+from uvms.kernels.plant import ACT_THRUSTERS
 from uvms.kernels.reaction import tau_e
 from uvms.kernels.rotation import R_wv
 from uvms.kernels.rov6 import rk4_nu6
 from uvms.kernels.tasks import force_reference, task_reference
 from uvms.kernels.tool import contact_wrench, tare
-from uvms.kernels.vehicle import contact_reference, nav_check, vehicle_step
+from uvms.kernels.vehicle import allocate_thrusters, contact_reference, nav_check, vehicle_step
 
 __all__ = [
     "TickReference",
@@ -100,8 +108,11 @@ __all__ = [
     "named",
     "reference_at",
     "kinematics",
+    "kinematics_pose",
     "arm_tick",
     "vehicle_tick",
+    "vehicle_pose_tick",
+    "vehicle_contact_pose_tick",
     "rov_emulation",
     "health_tick",
     "arm_node_tick",
@@ -210,9 +221,21 @@ def _put_output(out, e_x_r, e_f_z, ori, dls, limited, cond, scale):
 def kinematics(kin_a, p_a, q, eta):
     """The tick's kinematics at q, eta into kin_a[0] (poses, then the Jacobians), for the arm
     of p (the Zebra-Zero in closed form or a serial chain, by ``p.d.arm_kind``)."""
-    p = p_a[0]
-    kin = kin_a[0]
-    arm_pose(kin, p, q, (eta[0], eta[1], 0.0), R_wv(eta[2]))  # a planar vehicle (D.1)
+    _kinematics(kin_a[0], p_a[0], q, (eta[0], eta[1], 0.0), R_wv(eta[2]))  # planar (D.1)
+
+
+@entry
+def kinematics_pose(kin_a, p_a, q, x_w, R_wv_a):
+    """The tick's kinematics at q (n,) rad and the vehicle pose x_w (3,) m, R_wv_a (9,)
+    row-major (v into w) into kin_a[0], as :func:`kinematics` (any platform)."""
+    _kinematics(kin_a[0], p_a[0], q, vec3(x_w), mat9(R_wv_a))
+
+
+@kernel
+def _kinematics(kin, p, q, x_w, R):
+    """:func:`~uvms.kernels.kinematics.arm_pose` at the pose x_w, R (tuples), then
+    :func:`~uvms.kernels.kinematics.arm_jacobians` at q."""
+    arm_pose(kin, p, q, x_w, R)
     arm_jacobians(kin, p, q)
 
 
@@ -231,24 +254,53 @@ def arm_tick(st_a, p_a, kin_a, q, eta_dot, w, ref, normal_w, has_normal, out, R_
         R_wr_out[i] = R_wr[i]
 
 
+@kernel
+def _vehicle_control(st, p, kin, x_w, R, w, x_v, R_ref, nav_t, t):
+    """A vehicle tick of :func:`uvms.kernels.loop.controller_tick`, in its order:
+    :func:`~uvms.kernels.vehicle.nav_check` of the navigation's time nav_t at t (s),
+    :func:`~uvms.kernels.vehicle.vehicle_step` at the measured pose x_w, R (tuples) on the
+    reference x_v, R_ref, then (``rov.actuation = "thrusters"``)
+    :func:`~uvms.kernels.vehicle.allocate_thrusters` (st.tau to st.thr_u)."""
+    nav_check(st, p, nav_t, t)
+    vehicle_step(st, p, kin, x_w, R, (w[0], w[1], w[2], w[3], w[4], w[5]), x_v, R_ref)
+    if p.rov.actuation == ACT_THRUSTERS:
+        allocate_thrusters(st, p, t)
+
+
 @entry
 def vehicle_tick(st_a, p_a, kin_a, eta, w, ref, nav_t=0.0, t=0.0):
     """:func:`uvms.kernels.vehicle.vehicle_step` on st_a[0] at the kinematics kin_a[0], after
-    :func:`~uvms.kernels.vehicle.nav_check` of the navigation's time nav_t at t (s)."""
-    nav_check(st_a[0], p_a[0], nav_t, t)
-    vehicle_step(st_a[0], p_a[0], kin_a[0], (eta[0], eta[1], 0.0), R_wv(eta[2]),
-                 (w[0], w[1], w[2], w[3], w[4], w[5]), vec3(ref[REF_X:]),
-                 mat9(ref[REF_R:]))  # fmt: skip
+    :func:`~uvms.kernels.vehicle.nav_check` of the navigation's time nav_t at t (s), at the
+    planar pose eta (3,) (D.1); see :func:`vehicle_pose_tick`."""
+    _vehicle_control(st_a[0], p_a[0], kin_a[0], (eta[0], eta[1], 0.0), R_wv(eta[2]), w,
+                     vec3(ref[REF_X:]), mat9(ref[REF_R:]), nav_t, t)  # fmt: skip
+
+
+@entry
+def vehicle_pose_tick(st_a, p_a, kin_a, x_w, R_wv_a, w, ref, nav_t, t):
+    """The vehicle tick on the task's reference ``ref`` at the measured pose x_w (3,) m,
+    R_wv_a (9,) row-major: ``nav_check``, ``vehicle_step``, for thrusters
+    ``allocate_thrusters`` (st_a[0].thr_u), as :func:`uvms.kernels.loop.controller_tick`."""
+    _vehicle_control(st_a[0], p_a[0], kin_a[0], vec3(x_w), mat9(R_wv_a), w,
+                     vec3(ref[REF_X:]), mat9(ref[REF_R:]), nav_t, t)  # fmt: skip
 
 
 @entry
 def vehicle_contact_tick(st_a, p_a, kin_a, eta, w, x_ref, normal_w, R_ref, nav_t=0.0, t=0.0):
     """The vehicle tick under the contact coordination (module docstring), as
-    :func:`uvms.kernels.loop.controller_tick` makes it."""
-    nav_check(st_a[0], p_a[0], nav_t, t)
+    :func:`uvms.kernels.loop.controller_tick` makes it, at the planar pose eta (3,)."""
     x_v = contact_reference(vec3(x_ref), vec3(kin_a[0].x_e_w), vec3(normal_w))  # (4.48)
-    vehicle_step(st_a[0], p_a[0], kin_a[0], (eta[0], eta[1], 0.0), R_wv(eta[2]),
-                 (w[0], w[1], w[2], w[3], w[4], w[5]), x_v, mat9(R_ref))  # fmt: skip
+    _vehicle_control(st_a[0], p_a[0], kin_a[0], (eta[0], eta[1], 0.0), R_wv(eta[2]), w, x_v,
+                     mat9(R_ref), nav_t, t)  # fmt: skip
+
+
+@entry
+def vehicle_contact_pose_tick(st_a, p_a, kin_a, x_w, R_wv_a, w, x_ref, normal_w, R_ref, nav_t,
+                              t):  # fmt: skip
+    """:func:`vehicle_contact_tick` at the measured pose x_w (3,) m, R_wv_a (9,) row-major."""
+    x_v = contact_reference(vec3(x_ref), vec3(kin_a[0].x_e_w), vec3(normal_w))  # (4.48)
+    _vehicle_control(st_a[0], p_a[0], kin_a[0], vec3(x_w), mat9(R_wv_a), w, x_v, mat9(R_ref),
+                     nav_t, t)  # fmt: skip
 
 
 @entry
@@ -289,19 +341,21 @@ def _good_sample(st):
 
 
 @entry
-def arm_node_tick(st_a, con_a, vst_a, p_a, kin_a, q, eta, eta_meas, eta_dot, nav_t, w,
-                  saturated, count, t_sample, t, veh_tick, start_due, tare_due, ref, out,
-                  R_wr_out):  # fmt: skip
+def arm_node_tick(st_a, con_a, vst_a, p_a, kin_a, q, x_pose, R_pose, x_meas, R_meas, v_w,
+                  omega_w, nav_t, w, saturated, count, t_sample, t, veh_tick, start_due,
+                  tare_due, ref, out, R_wr_out):  # fmt: skip
     """One arm tick of the runtime's arm node at t (s): what
     :func:`uvms.kernels.loop.controller_tick` does at an arm tick, on the node's records
     (ArmState st_a[0], ContactState con_a[0], VehicleState vst_a[0]).
 
-    Inputs: q (n,) rad; eta (3,) the pose for the kinematics (the last finite one), eta_meas
-    (3,) the pose as measured, stamped nav_t (s); eta_dot (3,) w; w (6,) the sensor's sample
-    (p) with its flags saturated (6,), counter count and time t_sample (s). In the order of
-    ``controller_tick``:
+    Inputs: q (n,) rad; x_pose (3,) m, R_pose (9,) row-major the vehicle's pose for the
+    kinematics (the last finite one); x_meas (3,), R_meas (9,) the pose as measured, stamped
+    nav_t (s), with its velocities v_w (3,) m/s and omega_w (3,) rad/s (w); w (6,) the
+    sensor's sample (p) with its flags saturated (6,), counter count and time t_sample (s).
+    In the order of ``controller_tick``:
 
-    1. the task's and the force's reference at t into ``ref``, the kinematics at q, eta;
+    1. the task's and the force's reference at t into ``ref``, the kinematics at q and
+       x_pose, R_pose;
     2. when ``start_due``, the controllers' start (:func:`~uvms.kernels.loop.start_controllers`):
        with ``tare_due`` only on a sample the health kernel finds good (the tare,
        :func:`uvms.kernels.tool.tare`), then the contact coordination's
@@ -323,7 +377,7 @@ def arm_node_tick(st_a, con_a, vst_a, p_a, kin_a, q, eta, eta_meas, eta_dot, nav
     (2) was taken this tick."""
     st, cs, vs, p, kin = st_a[0], con_a[0], vst_a[0], p_a[0], kin_a[0]
     reference_at(p_a, t, ref)
-    kinematics(kin_a, p_a, q, eta)
+    kinematics_pose(kin_a, p_a, q, x_pose, R_pose)
     w_raw = (w[0], w[1], w[2], w[3], w[4], w[5])
     R_wp = mat9(kin.R_wp)
     judged = False
@@ -344,12 +398,12 @@ def arm_node_tick(st_a, con_a, vst_a, p_a, kin_a, q, eta, eta_meas, eta_dot, nav
     coord = p.arm.coordination == COORD_CONTACT and cs.state != FREE
     if veh_tick:  # the vehicle controller's verdict on the navigation
         nav_check(vs, p, nav_t, t)
-        x_meas, R_meas = (eta_meas[0], eta_meas[1], 0.0), R_wv(eta_meas[2])  # planar (D.1)
+        x_m, R_m = vec3(x_meas), mat9(R_meas)
         if coord:  # (4.48) from the measured contact
             x_v = contact_reference(vec3(cs.x_ref), vec3(kin.x_e_w), vec3(cs.est.n))
-            vehicle_step(vs, p, kin, x_meas, R_meas, w_c, x_v, mat9(cs.R_ref))
+            vehicle_step(vs, p, kin, x_m, R_m, w_c, x_v, mat9(cs.R_ref))
         else:
-            vehicle_step(vs, p, kin, x_meas, R_meas, w_c, vec3(ref[REF_X:]), mat9(ref[REF_R:]))
+            vehicle_step(vs, p, kin, x_m, R_m, w_c, vec3(ref[REF_X:]), mat9(ref[REF_R:]))
     ref_x, ref_xd = vec3(ref[REF_X:]), vec3(ref[REF_XD:])
     ref_R, ref_omega = mat9(ref[REF_R:]), vec3(ref[REF_OMEGA:])
     f_d, f_d_dot = ref[REF_F_D], ref[REF_F_D_DOT]
@@ -375,8 +429,8 @@ def arm_node_tick(st_a, con_a, vst_a, p_a, kin_a, q, eta, eta_meas, eta_dot, nav
     if vs.nav_invalid != 0.0:  # invalid navigation: the force axes hold
         st.hold = 1.0
     e_x_r, e_f_z, ori, dls, limited, cond, scale, R_wr = arm_step_full(
-        st, p, kin, q, (eta_dot[0], eta_dot[1], 0.0), (0.0, 0.0, eta_dot[2]), w_c, ref_x,
-        ref_xd, ref_R, ref_omega, f_d, f_d_dot, normal, has_normal,
+        st, p, kin, q, vec3(v_w), vec3(omega_w), w_c, ref_x, ref_xd, ref_R, ref_omega, f_d,
+        f_d_dot, normal, has_normal,
     )  # fmt: skip
     _put_output(out, e_x_r, e_f_z, ori, dls, limited, cond, scale)
     for i in range(9):

@@ -61,8 +61,8 @@ from uvms.kernels.kinematics import Kinematics
 from uvms.kernels.vehicle import init_vehicle_state
 from uvms.runtime.controller_node import ControllerNode
 from uvms.runtime.faults import FAULT_CODES
-from uvms.runtime.messages import ContactReference, JointVelocityCommand
-from uvms.runtime.recorder import RowWriter
+from uvms.runtime.messages import ContactReference, JointVelocityCommand, Odometry
+from uvms.runtime.recorder import RowWriter, six_joints
 
 __all__ = ["ArmNode", "ARM_COLUMNS", "HOLD_CODES"]
 
@@ -81,6 +81,7 @@ HOLD_CODES = {
     int(Fault.SENSOR_SATURATED): "FORCE_SATURATED",
 }
 _GAP = int(Fault.TIME_GAP)
+_SAT = 11  # the saturation flags' place in a tick's inputs (ArmNode._tick)
 _CONTACT = "contact"
 
 
@@ -104,7 +105,9 @@ class ArmNode(ControllerNode):
         self.R_wr_out = np.zeros(9)
         self.sat = np.zeros(6)
         self.contact = s.arm.coordination == _CONTACT
-        self.eta_pose = np.ascontiguousarray(setup.eta0, dtype=float)  # the last finite pose
+        odom0 = Odometry(setup.eta0, np.zeros(3))  # the start pose (its level, planar part)
+        self.x_pose, self.R_pose = odom0.x_w.copy(), odom0.R_wv.copy()  # the last finite pose
+        self.x_pose[2] = setup.params.p.d.z0
         self.last_veh_tick = -1
         self.start_due = True  # the controllers' start, in the first tick that can take it
         self.tare_due = bool(s.tool.tare_at_start)  # ... on a good sample
@@ -124,17 +127,20 @@ class ArmNode(ControllerNode):
         """:func:`uvms.control.ticks.arm_node_tick` on ``states`` (arm, contact, vehicle,
         kinematics, ref, out, R_wr) with ``inputs`` (as :attr:`last_in` holds them)."""
         st, con, vst, kin, ref, res, R_wr = states
-        _, t, q, eta, eta_meas, eta_dot, nav_t, w, sat, count, t_sample = inputs
-        return ticks.arm_node_tick(st, con, vst, self.p, kin, q, eta, eta_meas, eta_dot, nav_t,
-                                   w, sat, count, t_sample, t, veh_tick, start_due, tare_due,
-                                   ref, res, R_wr)  # fmt: skip
+        _, t, q, x_pose, R_pose, x_meas, R_meas, v_w, omega_w, nav_t, w, sat, count, t_sample = (
+            inputs
+        )
+        return ticks.arm_node_tick(st, con, vst, self.p, kin, q, x_pose, R_pose, x_meas, R_meas,
+                                   v_w, omega_w, nav_t, w, sat, count, t_sample, t, veh_tick,
+                                   start_due, tare_due, ref, res, R_wr)  # fmt: skip
 
     def _warm_up(self) -> None:
         """Load the compiled entry point now (from numba's cache, tens of ms the first time),
         on scratch copies and with the argument types of a tick, so that the first tick of
         the run does not wait for it."""
         q, z3 = np.ascontiguousarray(self.setup.q0, dtype=float), np.zeros(3)
-        inputs = (0, 0.0, q, z3, z3.copy(), z3.copy(), 0.0, np.zeros(6), np.zeros(6), 0.0, 0.0)
+        inputs = (0, 0.0, q, self.x_pose.copy(), self.R_pose.copy(), z3, self.R_pose.copy(),
+                  z3.copy(), z3.copy(), 0.0, np.zeros(6), np.zeros(6), 0.0, 0.0)  # fmt: skip
         self._tick(self._scratch(), inputs, True, True, True)
 
     def _scratch(self) -> tuple:
@@ -186,7 +192,7 @@ class ArmNode(ControllerNode):
             self.send(JointVelocityCommand(self.u), k)
             if self.rows is not None:
                 self.rows.set("tick", k)
-                self.rows.set("u1", self.u)
+                self.rows.set("u1", six_joints(self.u))
                 self.rows.commit()
             return
         t0 = self.compute_stats.start()  # the tick's compute: the one call of the kernels
@@ -194,21 +200,24 @@ class ArmNode(ControllerNode):
         t = k * st.dt
         q = np.ascontiguousarray(js.position, dtype=float)
         nav, ws = odom[1], wrench[1]
-        eta_meas = np.ascontiguousarray(nav.eta, dtype=float)
-        eta_dot = np.ascontiguousarray(nav.eta_dot, dtype=float)
+        x_meas = np.ascontiguousarray(nav.x_w, dtype=float)
+        R_meas = np.ascontiguousarray(nav.R_wv, dtype=float)
+        v_w = np.ascontiguousarray(nav.v_w, dtype=float)
+        omega_w = np.ascontiguousarray(nav.omega_w, dtype=float)
         # transport: a time the message does not carry is its tick's; the kinematics need a
-        # finite pose (whether the navigation is valid is the kernels' verdict, on eta_meas)
+        # finite pose (whether the navigation is valid is the kernels' verdict, on x_meas,
+        # R_meas)
         t_nav = nav.t_nav if math.isfinite(nav.t_nav) else odom[0] * st.dt
-        if all(map(math.isfinite, eta_meas.tolist())):  # plain Python: quicker on 3 floats
-            self.eta_pose = eta_meas
+        if all(map(math.isfinite, x_meas.tolist() + R_meas.tolist())):  # plain Python
+            self.x_pose, self.R_pose = x_meas, R_meas
         w = np.ascontiguousarray(ws.wrench, dtype=float)
         t_sample = ws.t_sample if math.isfinite(ws.t_sample) else wrench[0] * st.dt
         bits = ws.saturated
         sat = self.sat
         sat[:] = [float((bits >> i) & 1) for i in range(6)]  # the sensor's flags per channel
         veh_tick = self.last_veh_tick < 0 or k // st.n_veh > self.last_veh_tick // st.n_veh
-        inputs = (k, t, q, self.eta_pose, eta_meas, eta_dot, t_nav, w, sat, float(ws.count),
-                  t_sample)  # fmt: skip
+        inputs = (k, t, q, self.x_pose, self.R_pose, x_meas, R_meas, v_w, omega_w, t_nav, w,
+                  sat, float(ws.count), t_sample)  # fmt: skip
         states = (self.st, self.con, self.vst, self.kin, self.ref, self.res, self.R_wr_out)
         if self._tick(states, inputs, veh_tick, self.start_due, self.tare_due):
             self.start_due = self.tare_due = False
@@ -217,7 +226,7 @@ class ArmNode(ControllerNode):
         a = self.st[0]
         u = a["u"].copy()
         self.compute_stats.stop(t0)
-        self.last_in = (*inputs[:8], sat.copy(), *inputs[9:])  # fresh arrays but sat's
+        self.last_in = (*inputs[:_SAT], sat.copy(), *inputs[_SAT + 1 :])  # fresh but sat's
         now = self.clock.now_ns()
         self._report(a, t, now)
         if all(map(math.isfinite, u.tolist())):
@@ -259,7 +268,7 @@ class ArmNode(ControllerNode):
         R.set("ep_x", res["e_x_r"])
         R.set("ef_z", res["e_f_z"])
         R.set("ori_err", res["ori_err"])
-        R.set("u1", u)
+        R.set("u1", six_joints(u))
         R.set("dls_active", res["dls"])
         R.set("arm_limited", res["limited"])
         R.set("arm_cond", res["cond"])

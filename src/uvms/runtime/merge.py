@@ -15,6 +15,9 @@ from pathlib import Path
 import numpy as np
 
 from uvms.atomic import write_text_atomic
+from uvms.control.ticks import kinematics as kinematics_at
+from uvms.kernels import records
+from uvms.kernels.kinematics import Kinematics
 from uvms.runtime import strict_json
 from uvms.runtime.recorder import read_rows
 from uvms.runtime.setup import RunSetup
@@ -65,14 +68,17 @@ def merge_rows(nodes_dir: Path, setup: RunSetup, complete: bool, stop_reason: st
         for name, v in veh.items():
             if name in col:
                 data[ok, col[name]] = v[i[ok]]
-    ctl = setup.vehicle_controller()
-    q = data[:, col["q1"] : col["q1"] + setup.arm.n]
-    data[:, col["manipulability"]] = [ctl.manipulability(qi) for qi in q]
+    p = records.one(setup.params.p)  # the run's parameters: |det J_p| at each row's q (6.3)
+    kin, z3 = records.one(records.record(Kinematics())), np.zeros(3)
+    q = np.ascontiguousarray(data[:, col["q1"] : col["q1"] + setup.arm.n])
+    for r in range(n):
+        kinematics_at(kin, p, q[r], z3)
+        data[r, col["manipulability"]] = kin[0]["w"]
     data[:, col["dls_active"]] = np.nan_to_num(data[:, col["dls_active"]])
     meta = {
         "q_star_deg": np.degrees(setup.q_star).tolist(),
         "x_e0_w": setup.x_e0_w.tolist(),
-        "w_star": ctl.w_star,
+        "w_star": float(p[0]["d"]["w_star"]),
         "plant_ticks": int(ticks[-1]) if n else 0,
         "arm_rows_missing": int(n - np.isfinite(data[:, col["u1"]]).sum()),
     }

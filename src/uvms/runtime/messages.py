@@ -49,10 +49,10 @@ __all__ = [
     "VERSION", "MAX_DATAGRAM", "NODE_IDS", "NODE_NAMES", "MsgType", "Header", "JointState",
     "WrenchStamped", "Odometry", "JointVelocityCommand", "BodyVelocityCommand", "Heartbeat",
     "Fault", "FaultReset", "ContactReference", "Message", "Encoder", "Decoder", "DROP_REASONS",
-    "MAX_FRAMES",
+    "MAX_FRAMES", "ThrusterCommand", "WrenchCommand",
 ]  # fmt: skip
 
-VERSION = 2
+VERSION = 3  # 3: the full pose in Odometry, the thruster and wrench commands
 MAX_DATAGRAM = 512  # one frame
 MAX_FRAMES = 4  # frames in one datagram
 NODE_IDS = {"plant": 1, "arm": 2, "vehicle": 3, "tool": 4}
@@ -73,6 +73,8 @@ class MsgType(IntEnum):
     FAULT = 7
     FAULT_RESET = 8
     CONTACT = 9
+    THRUSTER_CMD = 10
+    WRENCH_CMD = 11
 
 
 @dataclass(frozen=True)
@@ -146,25 +148,60 @@ class WrenchStamped:
         return np.concatenate((self.force, self.torque))
 
 
+def _vec(a, n: int) -> np.ndarray:
+    """a as a float64 array of n values (ValueError otherwise)."""
+    v = np.asarray(a, dtype=float).reshape(-1)
+    if v.size != n:
+        raise ValueError(f"expected {n} values, got {v.size}")
+    return v
+
+
 @dataclass(frozen=True)
 class Odometry:
-    """nav_msgs/Odometry, planar: pose eta = (x, y, phi) of D.1 (m, m, rad) and its world
-    velocity eta_dot (m/s, m/s, rad/s); t_nav: the time the pose was measured (s, plant
-    time; docs/safety.md: older than vehicle.nav_stale_periods periods is invalid)."""
+    """nav_msgs/Odometry: the vehicle's measured pose and velocity, stamped t_nav (the time the
+    pose was measured, s, plant time; docs/safety.md: older than vehicle.nav_stale_periods
+    periods is invalid; NaN: not known, then the message's tick dates the pose).
+
+    The full pose, what the nodes compute on: x_w (3,) the vehicle's origin (m, w), R_wv (9,)
+    v into w (row-major), v_w (3,) the origin's velocity (m/s, w), omega_w (3,) the angular
+    velocity (rad/s, w). Its planar part, for the planar platform and the log: eta = (x, y,
+    phi) of D.1 (m, m, rad) and eta_dot (m/s, m/s, rad/s, w). Given eta and eta_dot only, the
+    full pose is the planar one's (x, y, 0), R_wv(phi) (D.1), (x_dot, y_dot, 0), (0, 0,
+    phi_dot). Non-finite values travel (a NaN pose is a navigation fault the kernels judge)."""
 
     eta: np.ndarray
     eta_dot: np.ndarray
-    t_nav: float = float("nan")  # NaN: not known (then the message's tick dates the pose)
+    t_nav: float = float("nan")
+    x_w: np.ndarray | None = None
+    R_wv: np.ndarray | None = None
+    v_w: np.ndarray | None = None
+    omega_w: np.ndarray | None = None
     TYPE = MsgType.ODOMETRY
-    _S = struct.Struct("<7d")  # (t_nav added at the end)
+    _S = struct.Struct("<25d")  # eta, eta_dot, t_nav, x_w, R_wv, v_w, omega_w
+
+    def __post_init__(self) -> None:
+        e, ed = _vec(self.eta, 3), _vec(self.eta_dot, 3)
+        sp, cp = np.sin(e[2]), np.cos(e[2])  # R_wv(phi) of D.1 (uvms.frames.R_wv)
+        planar = {
+            "x_w": (e[0], e[1], 0.0),
+            "R_wv": (sp, cp, 0.0, -cp, sp, 0.0, 0.0, 0.0, 1.0),
+            "v_w": (ed[0], ed[1], 0.0),
+            "omega_w": (0.0, 0.0, ed[2]),
+        }
+        object.__setattr__(self, "eta", e)
+        object.__setattr__(self, "eta_dot", ed)
+        for name, default in planar.items():
+            v = getattr(self, name)
+            object.__setattr__(self, name, _vec(default if v is None else v, len(default)))
 
     def payload(self) -> bytes:
-        return self._S.pack(*self.eta, *self.eta_dot, float(self.t_nav))
+        return self._S.pack(*self.eta, *self.eta_dot, float(self.t_nav), *self.x_w, *self.R_wv,
+                            *self.v_w, *self.omega_w)  # fmt: skip
 
     @classmethod
     def parse(cls, b: bytes) -> Odometry:
         v = np.array(cls._S.unpack(b))
-        return cls(v[:3], v[3:6], float(v[6]))
+        return cls(v[:3], v[3:6], float(v[6]), v[7:10], v[10:19], v[19:22], v[22:25])
 
 
 @dataclass(frozen=True)
@@ -206,6 +243,49 @@ class BodyVelocityCommand:
         v = np.array(cls._S.unpack(b))
         if not np.all(np.isfinite(v)):
             raise ValueError("BodyVelocityCommand: non-finite")
+        return cls(v)
+
+
+@dataclass(frozen=True)
+class ThrusterCommand:
+    """The thrusters' normalised commands thr_u (8,), in [-1, 1] (``rov.actuation =
+    "thrusters"``: the vehicle controller's tau allocated by
+    :func:`uvms.kernels.vehicle.allocate_thrusters`; the plant applies the curve, lag and
+    failures; it clamps the range). Order: the thrusters of ``rov`` (uvms.vehicles.thrusters)."""
+
+    thr_u: np.ndarray
+    TYPE = MsgType.THRUSTER_CMD
+    N = 8  # the BlueROV2 Heavy's (uvms.scenarios.schema.N_THRUSTERS)
+    _S = struct.Struct("<8d")
+
+    def payload(self) -> bytes:
+        return self._S.pack(*self.thr_u)
+
+    @classmethod
+    def parse(cls, b: bytes) -> ThrusterCommand:
+        v = np.array(cls._S.unpack(b))
+        if not np.all(np.isfinite(v)):
+            raise ValueError("ThrusterCommand: non-finite")
+        return cls(v)
+
+
+@dataclass(frozen=True)
+class WrenchCommand:
+    """The vehicle controller's control tau (6,) = [X, Y, Z; K, M, N] in frame v (N, N m),
+    for ``rov.actuation = "wrench"`` (applied by the plant as it is)."""
+
+    tau: np.ndarray
+    TYPE = MsgType.WRENCH_CMD
+    _S = struct.Struct("<6d")
+
+    def payload(self) -> bytes:
+        return self._S.pack(*self.tau)
+
+    @classmethod
+    def parse(cls, b: bytes) -> WrenchCommand:
+        v = np.array(cls._S.unpack(b))
+        if not np.all(np.isfinite(v)):
+            raise ValueError("WrenchCommand: non-finite")
         return cls(v)
 
 
@@ -301,11 +381,11 @@ class ContactReference:
 
 Message = (
     JointState | WrenchStamped | Odometry | JointVelocityCommand | BodyVelocityCommand
-    | Heartbeat | Fault | FaultReset | ContactReference
+    | Heartbeat | Fault | FaultReset | ContactReference | ThrusterCommand | WrenchCommand
 )  # fmt: skip
 _CLASSES = {c.TYPE: c for c in (JointState, WrenchStamped, Odometry, JointVelocityCommand,
                                  BodyVelocityCommand, Heartbeat, Fault, FaultReset,
-                                 ContactReference)}  # fmt: skip
+                                 ContactReference, ThrusterCommand, WrenchCommand)}  # fmt: skip
 
 
 def _instance() -> int:

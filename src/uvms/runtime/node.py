@@ -43,7 +43,8 @@ __all__ = ["Node"]
 _TOPIC = {MsgType.JOINT_STATE: "joint_state", MsgType.WRENCH: "wrench", MsgType.ODOMETRY: "odom",
           MsgType.ARM_CMD: "arm_cmd", MsgType.VEHICLE_CMD: "vehicle_cmd",
           MsgType.HEARTBEAT: "heartbeat", MsgType.FAULT: "fault",
-          MsgType.FAULT_RESET: "reset", MsgType.CONTACT: "contact"}  # fmt: skip
+          MsgType.FAULT_RESET: "reset", MsgType.CONTACT: "contact",
+          MsgType.THRUSTER_CMD: "vehicle_cmd", MsgType.WRENCH_CMD: "vehicle_cmd"}  # fmt: skip
 
 
 _REACHES = {t: tuple(n for n, subs in SUBSCRIPTIONS.items() if t in subs)

@@ -42,9 +42,10 @@ from uvms.runtime.messages import (
     WrenchStamped,
 )
 from uvms.runtime.node import Node
-from uvms.runtime.recorder import RowWriter
+from uvms.runtime.recorder import RowWriter, six_joints
 from uvms.runtime.watchdog import CommandWatchdog
-from uvms.sim.plant import plant_measurements, plant_tick_commanded
+from uvms.scenarios.schema import N_THRUSTERS
+from uvms.sim.plant import plant_measurements, plant_tick_commanded, plant_tick_held
 
 __all__ = ["PlantNode", "PLANT_COLUMNS"]
 
@@ -53,11 +54,22 @@ PLANT_COLUMNS = (
     "veh_yaw", "q1", "q2", "q3", "q4", "q5", "q6", "veh_force_x", "veh_force_y", "torque_x",
     "torque_y", "torque_z", "ee_rigid_x", "ee_rigid_y", "ee_rigid_z", "penetration", "veh_u",
     "veh_v", "veh_r", "veh_moment_z", "push_x", "push_y", "push_z", "plant_limited",
-    "sensor_saturated", "arm_u_applied_norm", "wall_s",
+    "sensor_saturated", "arm_u_applied_norm", "wall_s", "veh_z", "veh_w", "veh_p", "veh_q",
 )  # fmt: skip
+
+# the vehicle's command by rov.actuation: its message type and size
+_VEH_CMD = {"nomad": (MsgType.VEHICLE_CMD, 3), "thrusters": (MsgType.THRUSTER_CMD, N_THRUSTERS),
+            "wrench": (MsgType.WRENCH_CMD, 6)}  # fmt: skip
 
 
 _ARM_STOPS = {f"ARM_{f.name}" for f in Fault if f not in (Fault.NONE, Fault.DIVERGED)}
+
+
+def _veh_value(msg) -> np.ndarray:
+    """The vehicle command's values: nu (3,), thr_u (8,) or tau (6,)."""
+    if msg.TYPE == MsgType.VEHICLE_CMD:
+        return msg.nu
+    return msg.thr_u if msg.TYPE == MsgType.THRUSTER_CMD else msg.tau
 
 
 def _newest_due(cmds: list, j: int, delay: int):
@@ -87,7 +99,10 @@ class PlantNode(Node):
         D, n = cfg.command_delay_ticks, setup.n_arm
         self.arm_wd = CommandWatchdog(setup.arm.n, n, cfg.hold_periods, cfg.latch_periods,
                                       cfg.ramp_periods * n, start_tick=D)  # fmt: skip
-        self.veh_wd = CommandWatchdog(3, n, cfg.hold_periods, None, 0, start_tick=D)
+        self.actuation = setup.scenario.rov.actuation
+        self.veh_type, n_veh_cmd = _VEH_CMD[self.actuation]
+        self.veh_wd = CommandWatchdog(n_veh_cmd, n, cfg.hold_periods, None, 0, start_tick=D)
+        self.tau0, self.thr0 = np.zeros(6), np.zeros(N_THRUSTERS)  # the command not sent
         self.arm_cmds: list = []
         self.veh_cmds: list = []
         self.k = 0
@@ -98,7 +113,12 @@ class PlantNode(Node):
         self.epoch_ns: int | None = None
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", PLANT_COLUMNS)
         self.stats = LoopStats(setup.dt)  # per tick; an overrun: a tick over a period late
-        self.plant.step_commanded(self.st, self.u, np.zeros(3), setup.dt)  # load it now
+        if self.actuation == "nomad":  # load the tick's entry now
+            self.plant.step_commanded(self.st, self.u, np.zeros(3), setup.dt)
+        else:
+            new = self.st.copy()
+            plant_tick_held(new.ps, new.kin, self.plant.p, self.plant.pushes, self.plant.noise,
+                            self.u, self.tau0, self.thr0, setup.dt)  # fmt: skip
 
     def on_message(self, h, msg) -> None:
         if h.type == MsgType.ARM_CMD:
@@ -106,8 +126,11 @@ class PlantNode(Node):
                 self.arm_cmds.append((h.tick, msg.velocity))
             else:
                 self.dec.drops["malformed"] += 1
-        elif h.type == MsgType.VEHICLE_CMD:
-            self.veh_cmds.append((h.tick, msg.nu))
+        elif h.type in (MsgType.VEHICLE_CMD, MsgType.THRUSTER_CMD, MsgType.WRENCH_CMD):
+            if h.type == self.veh_type:  # the command of this run's actuation only
+                self.veh_cmds.append((h.tick, _veh_value(msg)))
+            else:
+                self.dec.drops["malformed"] += 1
 
     def on_fault(self, peer: str, msg) -> None:
         if peer == "arm" and msg.active and msg.code in _ARM_STOPS:
@@ -168,8 +191,9 @@ class PlantNode(Node):
         if c is not None:
             self._changes(self.veh_wd.command(j, c[1]), "VEH", "vehicle commands again")
             self.veh_applied += 1
-        nu, ch = self.veh_wd.output(j)
-        self._changes(ch, "VEH", "no vehicle command: the Nomad stops")
+        veh, ch = self.veh_wd.output(j)
+        self._changes(ch, "VEH", "no vehicle command: the vehicle stops" if self.actuation ==
+                      "nomad" else "no vehicle command: the thrusters stop")  # fmt: skip
         if not self.io_fault:
             try:
                 self.driver.write_velocities(u)
@@ -178,9 +202,14 @@ class PlantNode(Node):
         self.u = u = self.sim_arm.u
         t0 = self.compute_stats.start()
         st, pl = self.st, self.plant
-        u_a, nu_a = u, np.ascontiguousarray(nu, dtype=float)
-        plant_tick_commanded(st.ps, st.kin, pl.p, pl.pushes, pl.noise, u_a, nu_a,
-                             (j + 1) * self.setup.dt)  # fmt: skip
+        veh = np.ascontiguousarray(veh, dtype=float)
+        t_next = (j + 1) * self.setup.dt
+        if self.actuation == "nomad":  # the Nomad follows nu (fig. 3.5)
+            plant_tick_commanded(st.ps, st.kin, pl.p, pl.pushes, pl.noise, u, veh, t_next)
+        else:  # the simulator's step, (3.1) under the held thrusters' or tau
+            thr = veh if self.actuation == "thrusters" else self.thr0
+            tau = veh if self.actuation == "wrench" else self.tau0
+            plant_tick_held(st.ps, st.kin, pl.p, pl.pushes, pl.noise, u, tau, thr, t_next)
         self.compute_stats.stop(t0)
         self.limited |= bool(st.ps[0]["joint_limited"])
         self.k += 1
@@ -196,7 +225,8 @@ class PlantNode(Node):
         sat = int(sum(1 << i for i, s in enumerate(st.meas_saturated) if s))
         wrench = WrenchStamped(w[:3], w[3:], sat, st.sample_count, st.sample_t)
         eta = st.eta
-        odom = Odometry(st.meas_eta, st.meas_eta_dot, st.nav_t)
+        odom = Odometry(st.meas_eta, st.meas_eta_dot, st.nav_t, st.meas_x_w, st.meas_R_wv,
+                        st.meas_v_w, st.meas_omega_w)  # fmt: skip
         q_dot, io = np.zeros(self.setup.arm.n), self.io_fault
         if not io:
             try:
@@ -213,11 +243,14 @@ class PlantNode(Node):
             R.set("ee_x", st.x_tip_w)  # the deformed tip (the rigid point when free)
             R.set("force_x", w)
             R.set("veh_x", eta)
-            R.set("q1", st.q)
+            R.set("q1", six_joints(st.q))
             R.set("veh_force_x", tau_E6[:2])
             R.set("ee_rigid_x", st.x_rigid_w)
             R.set("penetration", st.delta)
-            R.set("veh_u", st.nu)
+            nu = st.nu
+            R.set("veh_u", nu[[0, 1, 5]])
+            R.set("veh_w", nu[2:5])
+            R.set("veh_z", st.x_w[2])
             R.set("veh_moment_z", tau_E6[5])
             R.set("push_x", st.push_w)
             R.set("plant_limited", float(self.limited))

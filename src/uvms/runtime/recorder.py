@@ -8,7 +8,16 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["RowWriter", "read_rows"]
+__all__ = ["RowWriter", "read_rows", "six_joints"]
+
+
+def six_joints(v) -> np.ndarray:
+    """A joint vector (n,) (rad, rad/s) in the log's six columns (q1..q6, u1..u6): an arm of
+    fewer joints logs the others as 0, as :func:`uvms.kernels.loop.log_row`."""
+    v = np.asarray(v, dtype=float)
+    out = np.zeros(max(6, v.size))
+    out[: v.size] = v
+    return out
 
 
 class RowWriter:

@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uvms.arms import zebra_zero
-from uvms.control.arm import ArmController, kernel_unsupported
+from uvms.arms.select import arm_of_scenario
+from uvms.control.arm import ArmController
 from uvms.control.vehicle import VehicleController
-from uvms.frames import zenom_mounting
+from uvms.frames import mounting_of
 from uvms.scenarios.schema import Scenario
 from uvms.sim.params import Params, build_params, build_surface, run_start
 from uvms.sim.plant import Plant
@@ -53,20 +53,13 @@ class RunSetup:
 def build_setup(s: Scenario) -> RunSetup:
     """Check and build the run's pieces (ValueError naming the field, as simulate does).
 
-    The nodes run the kernels: an option they do not have yet is refused here, naming it
-    (both coordinations run: ``"contact"`` through the arm node's ContactState and the
-    vehicle's ContactReference, docs/runtime.md)."""
-    if s.rov.actuation != "nomad" or s.arm.urdf is not None:
-        raise ValueError(
-            "rov.actuation: the runtime's nodes run the thesis's ZENOM (the Zebra-Zero on the "
-            f"Nomad); this scenario's vehicle is {s.rov.model!r} actuated by "
-            f"{s.rov.actuation!r}{' with a URDF arm' if s.arm.urdf else ''}, which the "
-            "simulator runs (uvms run) and the nodes do not yet"
-        )
-    arm, mounting = zebra_zero(), zenom_mounting()
-    why = kernel_unsupported(arm, mounting, s.arm)
-    if why is not None:
-        raise ValueError(f"{why}: the runtime's kernels do not have this option yet")
+    The arm and its mounting are the scenario's, as :func:`uvms.sim.simulate` takes them
+    (:func:`uvms.arms.select.arm_of_scenario`, :func:`uvms.frames.mounting_of`): the thesis's
+    Zebra-Zero on the Nomad, or a URDF chain (the Reach Alpha 5) on a 6-DOF vehicle actuated
+    by ``"nomad"``, ``"wrench"`` or ``"thrusters"`` (docs/runtime.md). The nodes run the
+    kernels: an option they do not have is refused here, naming it (both coordinations run:
+    ``"contact"`` through the arm node's ContactState and the vehicle's ContactReference)."""
+    arm, mounting = arm_of_scenario(s), mounting_of(s)
     dt = s.plant_dt_s
     q0, eta0, T_we0, task, q_star = run_start(s, arm, mounting)
     return RunSetup(

@@ -1,5 +1,12 @@
 """The vehicle node, the thesis's lower computer: the vehicle controller every vehicle period
-(140 ms) and the ROV emulation (fig. 3.5), sending the body velocity nu to the Nomad.
+(140 ms) and, for the Nomad (``rov.actuation = "nomad"``), the ROV emulation (fig. 3.5),
+sending the body velocity nu to the Nomad; for ``"thrusters"`` the controller's tau allocated
+to the eight thrusters (:func:`uvms.kernels.vehicle.allocate_thrusters`, in the same compiled
+call), sent as :class:`~uvms.runtime.messages.ThrusterCommand`; for ``"wrench"`` tau (6,) as
+:class:`~uvms.runtime.messages.WrenchCommand`. The plant steps the vehicle on them (the
+simulator's :func:`uvms.kernels.plant.plant_step`). Every state is computed on the full
+measured pose of the Odometry (x_w, R_wv: :func:`uvms.control.ticks.kinematics_pose`,
+:func:`~uvms.control.ticks.vehicle_pose_tick`), the planar platform's included.
 
 Both run the kernels the simulator runs, on the same parameter record, through the compiled
 entry points of :mod:`uvms.control.ticks`: :func:`uvms.kernels.vehicle.vehicle_step` (state
@@ -32,7 +39,13 @@ from uvms.kernels.kinematics import Kinematics
 from uvms.kernels.vehicle import init_vehicle_state
 from uvms.runtime.clock import ComputeStats, LoopStats
 from uvms.runtime.controller_node import ControllerNode
-from uvms.runtime.messages import NODE_IDS, BodyVelocityCommand, MsgType
+from uvms.runtime.messages import (
+    NODE_IDS,
+    BodyVelocityCommand,
+    MsgType,
+    ThrusterCommand,
+    WrenchCommand,
+)
 from uvms.runtime.recorder import RowWriter
 
 __all__ = ["VehicleNode", "VEHICLE_COLUMNS"]
@@ -41,7 +54,9 @@ _ARM = NODE_IDS["arm"]
 
 VEHICLE_COLUMNS = (
     "tick", "veh_ref_x", "veh_ref_y", "veh_ref_yaw", "veh_tau_x", "veh_tau_y", "veh_tau_yaw",
-    "heading_offset", "vehicle_moving",
+    "heading_offset", "vehicle_moving", "veh_ref_z", "veh_tau_z", "veh_tau_roll",
+    "veh_tau_pitch", "tau_limited", *(f"thr_{i}" for i in range(1, 9)), "thr_saturated",
+    "thr_alive",
 )  # fmt: skip
 
 
@@ -65,6 +80,7 @@ class VehicleNode(ControllerNode):
         self.rows = None if out_dir is None else RowWriter(out_dir, "rows", VEHICLE_COLUMNS)
         self.contact = setup.scenario.arm.coordination == "contact"
         self.contact_refs: list = []  # the arm's newest ContactReferences, (tick, message)
+        self.actuation = setup.scenario.rov.actuation  # what the plant takes: nu, thr_u, tau
         self._warm_up()
 
     def on_message(self, h, msg) -> None:
@@ -81,14 +97,13 @@ class VehicleNode(ControllerNode):
 
     def _warm_up(self) -> None:
         """Load the compiled entry points now, on scratch copies (see ArmNode._warm_up)."""
-        kin, z3 = self.kin.copy(), np.zeros(3)
-        ticks.kinematics(kin, self.p, np.ascontiguousarray(self.setup.q0), z3)
+        kin, z3, R = self.kin.copy(), np.zeros(3), np.eye(3).ravel()
+        ticks.kinematics_pose(kin, self.p, np.ascontiguousarray(self.setup.q0), z3, R)
         ticks.reference_at(self.p, 0.0, self.ref.copy())
-        # every argument given, as compute gives them (numba types an omitted default apart)
-        ticks.vehicle_tick(self.vst.copy(), self.p, kin, z3, np.zeros(6), self.ref.copy(),
-                           0.0, 0.0)  # fmt: skip
-        ticks.vehicle_contact_tick(self.vst.copy(), self.p, kin, z3, np.zeros(6), z3.copy(),
-                                   z3.copy(), np.zeros(9), 0.0, 0.0)  # fmt: skip
+        ticks.vehicle_pose_tick(self.vst.copy(), self.p, kin, z3, R, np.zeros(6), self.ref.copy(),
+                                0.0, 0.0)  # fmt: skip
+        ticks.vehicle_contact_pose_tick(self.vst.copy(), self.p, kin, z3, R, np.zeros(6),
+                                        z3.copy(), z3.copy(), np.zeros(9), 0.0, 0.0)  # fmt: skip
         ticks.rov_emulation(self.p, kin, z3.copy(), z3, np.zeros(6), 1, 1, self.setup.dt,
                             np.zeros(3))  # fmt: skip
 
@@ -96,11 +111,12 @@ class VehicleNode(ControllerNode):
         t0 = self.compute_stats.start()  # the tick's compute: controller (when due), emulation
         st = self.setup
         q = np.ascontiguousarray(js.position, dtype=float)
-        eta = np.ascontiguousarray(odom[1].eta, dtype=float)
+        x_w = np.ascontiguousarray(odom[1].x_w, dtype=float)
+        R_wv = np.ascontiguousarray(odom[1].R_wv, dtype=float)
         w = np.ascontiguousarray(wrench[1].wrench, dtype=float)
         if not np.all(np.isfinite(w)):
             w = np.zeros(6)  # the arm node reports the bad sample; keep it out of the ROV
-        ticks.kinematics(self.kin, self.p, q, eta)  # once this tick
+        ticks.kinematics_pose(self.kin, self.p, q, x_w, R_wv)  # once this tick
         logged = None
         if self.last_ctl_tick < 0 or k // st.n_veh > self.last_ctl_tick // st.n_veh:
             self.ctl_stats.record(self.epoch_ns + k * self.dt_ns, self.clock.now_ns())
@@ -110,11 +126,12 @@ class VehicleNode(ControllerNode):
             t_nav = t_nav if math.isfinite(t_nav) else odom[0] * st.dt
             c = self._contact_ref(k) if self.contact else None
             if c is not None and c.active:  # (4.48) from the measured contact
-                ticks.vehicle_contact_tick(self.vst, self.p, self.kin, eta, w, c.x_ref,
-                                           c.normal, c.R_ref, t_nav, k * st.dt)  # fmt: skip
+                ticks.vehicle_contact_pose_tick(self.vst, self.p, self.kin, x_w, R_wv, w,
+                                                c.x_ref, c.normal, c.R_ref, t_nav,
+                                                k * st.dt)  # fmt: skip
             else:
-                ticks.vehicle_tick(self.vst, self.p, self.kin, eta, w, self.ref, t_nav,
-                                   k * st.dt)  # fmt: skip
+                ticks.vehicle_pose_tick(self.vst, self.p, self.kin, x_w, R_wv, w, self.ref,
+                                        t_nav, k * st.dt)  # fmt: skip
             self.ctl_compute.stop(t0_ctl)
             v = self.vst[0]
             now = self.clock.now_ns()
@@ -124,7 +141,16 @@ class VehicleNode(ControllerNode):
             elif "NAV_INVALID" in self.faults.active:
                 self.faults.clear("NAV_INVALID", "navigation good again", k * st.dt, now)
             self.tau, self.last_ctl_tick = np.array(v["tau"])[[0, 1, 5]], k  # X, Y, N
-            logged = (np.array(v["eta_ref"]), float(v["mu"]), float(v["moving"]))
+            logged = (np.array(v["eta_ref"]), float(v["mu"]), float(v["moving"]), v)
+        if self.actuation != "nomad":  # the plant steps the vehicle on the held command
+            self.compute_stats.stop(t0)
+            v = self.vst[0]
+            if self.actuation == "thrusters":
+                self.send(ThrusterCommand(np.array(v["thr_u"])), k)
+            else:
+                self.send(WrenchCommand(np.array(v["tau"])), k)
+            self._row(k, logged)
+            return
         n = st.n_arm
         target = k + n
         if self.k_int is None or self.k_int < k - self.max_catch_up_periods * n:
@@ -137,14 +163,28 @@ class VehicleNode(ControllerNode):
         cmd = nu_sum / n_mean if n_mean else self.nu.copy()
         self.compute_stats.stop(t0)
         self.send(BodyVelocityCommand(cmd), k)
-        if logged is not None and self.rows is not None:
-            R = self.rows
-            R.set("tick", k)
-            R.set("veh_ref_x", logged[0])
-            R.set("veh_tau_x", self.tau)
-            R.set("heading_offset", logged[1])
-            R.set("vehicle_moving", logged[2])
-            R.commit()
+        self._row(k, logged)
+
+    def _row(self, k: int, logged) -> None:
+        """The controller's row at an update (``logged``: eta_ref, mu, moving, the state
+        record), the columns of :func:`uvms.kernels.loop.log_row` it computes."""
+        if logged is None or self.rows is None:
+            return
+        R, v = self.rows, logged[3]
+        tau = np.array(v["tau"])
+        thr = self.actuation == "thrusters"
+        R.set("tick", k)
+        R.set("veh_ref_x", logged[0])
+        R.set("veh_tau_x", tau[[0, 1, 5]])
+        R.set("heading_offset", logged[1])
+        R.set("vehicle_moving", logged[2])
+        R.set("veh_ref_z", v["z_ref"])
+        R.set("veh_tau_z", tau[2:5])
+        R.set("tau_limited", v["tau_limited"])
+        R.set("thr_1", np.array(v["thr_u"]) if thr else np.zeros(8))
+        R.set("thr_saturated", float(thr and v["thr_scale"] < 1.0))
+        R.set("thr_alive", float(np.sum(v["thr_alive"])) if thr else 0.0)
+        R.commit()
 
     def close_rows(self) -> None:
         if self.rows is not None:

@@ -34,7 +34,7 @@ from uvms.kernels.records import one
 from uvms.scenarios.schema import N_THRUSTERS
 
 __all__ = [
-    "PlantState", "Plant", "plant_init", "plant_tick", "plant_tick_commanded",
+    "PlantState", "Plant", "plant_init", "plant_tick", "plant_tick_held", "plant_tick_commanded",
     "plant_measurements",
 ]  # fmt: skip
 
@@ -54,6 +54,14 @@ def plant_tick(ps_a, kin_a, p_a, pushes, noise, u, tau, thr_u, t_next):
     tau (6,) (v) and thruster commands thr_u (8,)."""
     plant_step(ps_a[0], kin_a[0], p_a[0], pushes, noise, u, tau, thr_u, t_next)
     measure_faults(ps_a[0], p_a[0].inject, t_next)
+
+
+@entry
+def plant_tick_held(ps_a, kin_a, p_a, pushes, noise, u, tau, thr_u, t_next):
+    """:func:`uvms.kernels.plant.plant_step` as :func:`plant_tick`, the measurements the
+    controllers read left to :func:`plant_measurements` when one reads them (as the loop
+    takes them at its controller ticks only; the runtime's plant node, when it publishes)."""
+    plant_step(ps_a[0], kin_a[0], p_a[0], pushes, noise, u, tau, thr_u, t_next)
 
 
 @entry
@@ -88,7 +96,8 @@ class PlantState:
     What the controllers read, with the scenario's injected faults: meas_wrench (6,),
     meas_saturated (6,) bool, sample_count, sample_t (s), meas_q (n,), meas_eta (3,) the planar
     pose (x, y, the heading of D.1 in (-pi, pi]), meas_eta_dot (3,) (x_dot, y_dot, yaw rate),
-    nav_t (s); without faults they are the clean values.
+    the full pose meas_x_w (3,) m, meas_R_wv (9,) row-major, meas_v_w (3,) m/s, meas_omega_w
+    (3,) rad/s (w), nav_t (s); without faults they are the clean values.
     """
 
     __slots__ = ("ps", "kin")
@@ -129,6 +138,10 @@ class PlantState:
         lambda self: np.array([*self.ps[0]["v_w_meas"][:2], self.ps[0]["omega_w_meas"][2]])
     )
     nav_t = property(lambda self: float(self.ps[0]["nav_t"]))
+    meas_x_w = property(lambda self: self._f("x_w_meas"))
+    meas_R_wv = property(lambda self: self._f("R_wv_meas"))  # (9,) row-major
+    meas_v_w = property(lambda self: self._f("v_w_meas"))
+    meas_omega_w = property(lambda self: self._f("omega_w_meas"))
 
 
 class Plant:
