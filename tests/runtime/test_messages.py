@@ -26,6 +26,8 @@ from uvms.runtime.messages import (
     JointState,
     JointVelocityCommand,
     Odometry,
+    ThrusterCommand,
+    WrenchCommand,
     WrenchStamped,
 )
 
@@ -54,6 +56,18 @@ MSGS = [
     ContactReference(3, np.array([0.7, -0.1, 0.03]), np.array([-0.93, -0.34, 0.14]),
                      np.linspace(-1, 1, 9)),  # fmt: skip
 ]
+# issue 22's: the full pose, the thrusters' and the wrench command, a 4-joint arm
+MSGS_POSE = [
+    # the full pose of a 6-DOF vehicle (a rotation about x_w by 0.2 rad), the planar part apart
+    Odometry(np.array([-0.5, 0.57, 1.5708]), np.array([0.01, 0.0, 0.002]), 2.5,
+             np.array([-0.5, 0.57, -2.045]),
+             np.array([[1, 0, 0], [0, np.cos(0.2), -np.sin(0.2)], [0, np.sin(0.2), np.cos(0.2)]]),
+             np.array([0.01, 0.0, -0.003]), np.array([0.001, -0.002, 0.002])),  # fmt: skip
+    ThrusterCommand(np.array([0.3, -0.3, 1.0, -1.0, 0.0, 0.05, -0.05, 0.7])),
+    WrenchCommand(np.array([1.5, -2.0, 30.0, 0.1, -0.2, 0.3])),
+    JointState(np.arange(4) * 0.1, -np.arange(4) * 0.01),  # the Reach Alpha 5's four joints
+    JointVelocityCommand(np.linspace(-0.5, 0.5, 4)),
+]
 
 
 def _same(a, b) -> bool:
@@ -67,7 +81,7 @@ def _same(a, b) -> bool:
     return type(a) is type(b)
 
 
-@pytest.mark.parametrize("msg", MSGS, ids=lambda m: type(m).__name__)
+@pytest.mark.parametrize("msg", MSGS + MSGS_POSE, ids=lambda m: type(m).__name__)
 def test_round_trip(msg):
     enc, dec = enc_("plant", instance=7), dec_()
     data = enc.encode(msg, tick=1234, stamp_ns=99)
@@ -98,6 +112,9 @@ def test_each_defect_is_dropped_and_counted():
             # a contact reference with a NaN normal, or a contact state that does not exist
             enc.encode(ContactReference(3, I3[0], np.array([np.nan, 0, 0]), I3.ravel()), 21, 0),
             enc.encode(ContactReference(5, I3[0], I3[0], I3.ravel()), 28, 0),
+            # a non-finite thruster or wrench command
+            enc.encode(ThrusterCommand(np.array([0.0] * 7 + [np.inf])), 35, 0),
+            enc.encode(WrenchCommand(np.array([np.nan] + [0.0] * 5)), 42, 0),
         ],
         "wrong_version": _reframe(good, lambda b: b.__setitem__(2, 1) or b),
         "unauthenticated": [
@@ -189,3 +206,34 @@ def test_the_contact_reference_is_the_coordinations_fields_in_one_frame():
     assert len(body) == 1 + 15 * 8
     assert struct.unpack("<B15d", body) == (3, *m.x_ref, *m.normal, *m.R_ref)
     assert m.active and not ContactReference(0, m.x_ref, m.normal, m.R_ref).active
+
+
+def test_odometry_of_the_planar_pose_is_its_full_pose():
+    """Given eta and eta_dot only (the planar platform), the full pose is (x, y, 0), R_wv(phi)
+    of D.1, (x_dot, y_dot, 0), (0, 0, phi_dot): what the nodes computed on before."""
+    from uvms.frames import R_wv
+
+    o = Odometry(np.array([0.4, -0.3, 2.0]), np.array([0.1, 0.2, -0.05]), 0.5)
+    assert np.array_equal(o.x_w, [0.4, -0.3, 0.0])
+    assert np.allclose(o.R_wv, R_wv(2.0).ravel(), atol=1e-15)
+    assert np.array_equal(o.v_w, [0.1, 0.2, 0.0]) and np.array_equal(o.omega_w, [0, 0, -0.05])
+    with pytest.raises(ValueError):
+        Odometry(np.zeros(3), np.zeros(3), 0.0, np.zeros(2))  # x_w of 2 values
+
+
+def test_a_non_finite_pose_travels_for_the_kernels_to_judge():
+    """A NaN pose is a navigation fault (NAV_INVALID, the kernels' verdict), not a bad frame."""
+    enc, dec = enc_("plant"), dec_()
+    nan3 = np.full(3, np.nan)
+    h, back = dec.decode(enc.encode(Odometry(nan3, nan3, 0.0, nan3, np.full(9, np.nan), nan3,
+                                             nan3), 7, 0))  # fmt: skip
+    assert np.all(np.isnan(back.x_w)) and np.all(np.isnan(back.R_wv))
+
+
+def test_the_state_of_a_tick_fits_one_datagram():
+    """Wrench, the full-pose odometry and six joints: one datagram of three frames."""
+    enc, dec = enc_("plant"), dec_()
+    frames = [enc.encode(m, 7, 0) for m in (MSGS[1], MSGS_POSE[0], MSGS[0])]
+    assert all(len(f) <= MAX_DATAGRAM for f in frames)
+    got = dec.decode_all(b"".join(frames))
+    assert [type(m) for _, m in got] == [WrenchStamped, Odometry, JointState]

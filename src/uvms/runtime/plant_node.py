@@ -46,6 +46,7 @@ from uvms.runtime.recorder import RowWriter, six_joints
 from uvms.runtime.watchdog import CommandWatchdog
 from uvms.scenarios.schema import N_THRUSTERS
 from uvms.sim.plant import plant_measurements, plant_tick_commanded, plant_tick_held
+from uvms.spatial import rot_to_rpy
 
 __all__ = ["PlantNode", "PLANT_COLUMNS"]
 
@@ -55,6 +56,7 @@ PLANT_COLUMNS = (
     "torque_y", "torque_z", "ee_rigid_x", "ee_rigid_y", "ee_rigid_z", "penetration", "veh_u",
     "veh_v", "veh_r", "veh_moment_z", "push_x", "push_y", "push_z", "plant_limited",
     "sensor_saturated", "arm_u_applied_norm", "wall_s", "veh_z", "veh_w", "veh_p", "veh_q",
+    "veh_roll", "veh_pitch",
 )  # fmt: skip
 
 # the vehicle's command by rov.actuation: its message type and size
@@ -251,6 +253,9 @@ class PlantNode(Node):
             R.set("veh_u", nu[[0, 1, 5]])
             R.set("veh_w", nu[2:5])
             R.set("veh_z", st.x_w[2])
+            att = rot_to_rpy(st.R_wv)  # about x_v (pitch), y_v (roll), z_v (B.3), as log_row
+            R.set("veh_roll", att[1])
+            R.set("veh_pitch", att[0])
             R.set("veh_moment_z", tau_E6[5])
             R.set("push_x", st.push_w)
             R.set("plant_limited", float(self.limited))
