@@ -114,13 +114,6 @@ def test_the_position_law_of_a_4_joint_arm_gives_the_tool_velocity_asked():
     np.testing.assert_allclose((x1 - x0) / h, v, rtol=1e-5, atol=1e-7)
 
 
-def test_a_platform_option_the_runtime_lacks_is_refused_naming_it():
-    from uvms.runtime.setup import build_setup
-
-    with pytest.raises(ValueError, match="^rov.actuation: the runtime's nodes run"):
-        build_setup(load_scenario("hull-cleaning"))
-
-
 def test_mujoco_refuses_the_6_dof_vehicle_saying_why():
     with pytest.raises(ValueError, match="^plant: the MuJoCo plant models the thesis's Nomad"):
         simulate(load_scenario("hull-cleaning"), plant="mujoco")

@@ -21,7 +21,8 @@ offset size    field
 ====== ======= ===========================================================================
 
 :class:`Decoder` drops (and counts by reason) anything oversized, truncated, malformed (bad
-magic, length, type, a non-finite command or contact reference), of another version,
+magic, length, type, a non-finite command (the arm's, the vehicle's: body velocity, thrusters,
+wrench) or contact reference), of another version,
 unauthenticated (a MAC that does not match: no key, another key, or bytes changed on the
 way), of another session, or out of order (a sequence number not above the last one seen
 from that instance and type). Which instance may speak for a role is the node's business

@@ -1,19 +1,24 @@
-"""The plant node: the simulated Nomad, the arm's joints and inner loop, contact and sensor,
+"""The plant node: the simulated vehicle, the arm's joints and inner loop, contact and sensor,
 stepped every plant tick (1 ms) in real time, in catch-up batches on absolute deadlines.
 
 Tick k+1 is due at ``epoch + (k+1) dt``; each wake steps every tick that is due, then sleeps to
 the next point of its wake grid (``wake_s``, whole ticks, absolute). Further behind than
 ``max_lag_s``, the plant re-phases (moves its epoch, counts it, notes DEADLINE_OVERRUN)
 instead of bursting. Every arm period it publishes WrenchStamped,
-Odometry and JointState of the state at that tick and writes its log row.
+Odometry (the full measured pose: x_w, R_wv, v_w, omega_w, after
+:func:`uvms.kernels.inject.measure_faults`) and JointState of the state at that tick and
+writes its log row.
 
 Commands: the arm's joint velocity computed from the state of tick k is used from tick
-``k + command_delay_ticks`` (or on arrival, if it comes later), the vehicle's body velocity
+``k + command_delay_ticks`` (or on arrival, if it comes later), the vehicle's command
 likewise, through the watchdogs of :mod:`uvms.runtime.watchdog`. The plant is the simulator's
-kernels on the same parameter record, one compiled call a tick
-(:func:`uvms.sim.plant.plant_tick_commanded`, the node holding the state): unlike
+kernels on the same parameter record, one compiled call a tick (the node holding the state).
+By ``rov.actuation``: "nomad", :func:`uvms.sim.plant.plant_tick_commanded`: unlike
 :meth:`Plant.step`, the ROV emulation runs in the vehicle node (as on the thesis's lower
-computer), and the Nomad follows the commanded nu (fig. 3.5).
+computer), and the Nomad follows the commanded nu (fig. 3.5); "thrusters" or "wrench",
+:func:`uvms.sim.plant.plant_tick_held`: the simulator's own step
+(:func:`uvms.kernels.plant.plant_step`) with the last thruster commands thr_u (8,) or tau
+(6,) held.
 
 The arm is reached through an arm driver (:mod:`uvms.runtime.arm_driver`; here the simulated
 one): the command is written before each tick, the joints read for each state published. A
