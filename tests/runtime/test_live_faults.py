@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from uvms.runtime.plant_node import PLANT_COLUMNS
 from uvms.runtime.recorder import read_rows
 from uvms.runtime.supervisor import run_up
 from uvms.scenarios import load_scenario_with_overrides
@@ -30,7 +31,7 @@ def _wait_rows(out: Path, n_rows: int, timeout_s: float = 60.0) -> bool:
     path = out / "nodes" / "plant" / "rows.f64"
     t_end = time.monotonic() + timeout_s
     while time.monotonic() < t_end:
-        if path.exists() and path.stat().st_size >= n_rows * 36 * 8:
+        if path.exists() and path.stat().st_size >= n_rows * len(PLANT_COLUMNS) * 8:
             return True
         time.sleep(0.02)
     return False
