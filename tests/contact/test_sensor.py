@@ -10,13 +10,14 @@ from scipy.spatial.transform import Rotation
 
 from uvms.contact import (
     CompliantTip,
-    ForceSensorParams,
     Plane,
     contact,
     contact_wrench_in_wrist,
+    filter_factor,
     sensor_init,
     sensor_step,
 )
+from uvms.scenarios.schema import SensorSpec
 
 L3 = 0.1763  # tool length (m), appendix D.3
 
@@ -96,7 +97,7 @@ def test_inclined_contact_gives_lateral_force_and_moment():
 
 def test_bias_is_added_exactly():
     bias = np.array([0.5, -1.0, 2.0, 0.01, -0.02, 0.03])
-    params = ForceSensorParams(bias=bias, sample_rate_hz=1000.0)
+    params = SensorSpec(bias=bias, sample_rate_hz=1000.0)
     w = np.array([1.0, 2.0, -10.0, 0.1, 0.2, 0.3])
     readings, _ = _run(params, [w] * 5, [k / 1000 for k in range(5)])
     for r in readings:
@@ -107,7 +108,7 @@ def test_bias_is_added_exactly():
 def test_noise_statistics():
     n = 20000
     std = np.array([0.5, 1.0, 2.0, 0.01, 0.02, 0.03])
-    params = ForceSensorParams(noise_std=std, sample_rate_hz=1000.0, seed=7)
+    params = SensorSpec(noise_std=std, sample_rate_hz=1000.0, seed=7)
     w = np.array([1.0, -2.0, 3.0, 0.0, 0.1, -0.1])
     readings, _ = _run(params, [w] * n, [k / 1000 for k in range(n)])
     e = np.array([r.wrench for r in readings]) - w
@@ -126,7 +127,7 @@ def test_filtered_noise_level_does_not_depend_on_the_call_rate(dt_call):
     """Stationary std of y = a y + (1 - a)(u + n) is std sqrt((1 - a)/(1 + a)), however read."""
     rate, T, n = 8000.0, 0.001, 6000
     std = np.array([1.0, 2.0, 0.5, 0.01, 0.02, 0.03])
-    params = ForceSensorParams(noise_std=std, time_constant=T, sample_rate_hz=rate, seed=11)
+    params = SensorSpec(noise_std=std, time_constant_s=T, sample_rate_hz=rate, seed=11)
     a = math.exp(-1 / (rate * T))
     expected = std * math.sqrt((1 - a) / (1 + a))  # 0.25 std at 8 kHz, T = 1 ms
     times = [0.01 + k * dt_call for k in range(n)]  # from t = 10 T: the start has died out
@@ -140,7 +141,7 @@ def test_filtered_noise_level_does_not_depend_on_the_call_rate(dt_call):
 
 def test_same_seed_same_sequence_other_seed_another():
     def seq(seed):
-        p = ForceSensorParams(noise_std=np.ones(6), sample_rate_hz=100.0, seed=seed)
+        p = SensorSpec(noise_std=np.ones(6), sample_rate_hz=100.0, seed=seed)
         readings, _ = _run(p, [np.zeros(6)] * 50, [k / 100 for k in range(50)])
         return np.array([r.wrench for r in readings])
 
@@ -149,7 +150,7 @@ def test_same_seed_same_sequence_other_seed_another():
 
 
 def test_step_is_pure():
-    params = ForceSensorParams(noise_std=np.ones(6), time_constant=0.02, seed=1)
+    params = SensorSpec(noise_std=np.ones(6), time_constant_s=0.02, seed=1)
     state = sensor_init(params)
     y_before = state.y.copy()
     r1, s1 = sensor_step(params, state, np.ones(6), 0.001)
@@ -164,7 +165,7 @@ def test_step_is_pure():
 def test_filter_step_response(rate, dt_call):
     T = 0.05
     amp = np.array([10.0, -5.0, 1.0, 0.2, -0.1, 0.05])
-    params = ForceSensorParams(time_constant=T, sample_rate_hz=rate)
+    params = SensorSpec(time_constant_s=T, sample_rate_hz=rate)
     times = [k * dt_call for k in range(60)]
     readings, _ = _run(params, [amp] * len(times), times)
     for t, r in zip(times, readings, strict=True):
@@ -174,19 +175,20 @@ def test_filter_step_response(rate, dt_call):
 
 def test_filter_off_passes_input_through_and_init_can_start_in_steady_state():
     w0 = np.array([0.0, 0.0, -10.0, 0.0, 0.1, 0.0])
-    params = ForceSensorParams(time_constant=0.1, bias=np.full(6, 0.5))
+    params = SensorSpec(time_constant_s=0.1, bias=np.full(6, 0.5))
     state = sensor_init(params, t0=0.0, wrench_p0=w0)
     assert np.allclose(state.output, w0 + 0.5)
     readings, _ = _run(params, [w0] * 20, [k * 0.007 for k in range(20)], state)
     assert all(np.allclose(r.wrench, w0 + 0.5, atol=1e-13) for r in readings)
-    off = ForceSensorParams(time_constant=0.0)
+    off = SensorSpec(time_constant_s=0.0)
     r, _ = sensor_step(off, sensor_init(off), w0, 0.0)
     assert np.array_equal(r.wrench, w0)
 
 
 def test_saturation_clips_and_flags_after_the_filter():
-    sat = np.array([5.0, np.inf, 20.0, 1.0, 1.0, 1.0])
-    params = ForceSensorParams(saturation=sat, time_constant=0.01, sample_rate_hz=1000.0)
+    sat = np.array([5.0, np.inf, 20.0, 1.0, 1.0, 1.0])  # 0 in the spec: no limit on f_y
+    params = SensorSpec(saturation=np.where(np.isinf(sat), 0.0, sat), time_constant_s=0.01,
+                        sample_rate_hz=1000.0)  # fmt: skip
     w = np.array([-8.0, 1e6, 10.0, 0.5, -3.0, 1.0])
     times = [k / 1000 for k in range(100)]
     readings, state = _run(params, [w] * len(times), times)
@@ -201,7 +203,7 @@ def test_saturation_clips_and_flags_after_the_filter():
 
 
 def test_sample_and_hold_at_the_sample_rate():
-    params = ForceSensorParams(noise_std=np.full(6, 0.1), sample_rate_hz=100.0, seed=2)
+    params = SensorSpec(noise_std=np.full(6, 0.1), sample_rate_hz=100.0, seed=2)
     times = [k / 1000 for k in range(100)]  # calls at 1 kHz, samples at 100 Hz
     inputs = [np.zeros(6) if k < 55 else np.full(6, 3.0) for k in range(100)]
     readings, _ = _run(params, inputs, times)
@@ -214,7 +216,7 @@ def test_sample_and_hold_at_the_sample_rate():
 
 
 def test_non_finite_input_is_rejected_and_held():
-    params = ForceSensorParams(time_constant=0.05, sample_rate_hz=1000.0)
+    params = SensorSpec(time_constant_s=0.05, sample_rate_hz=1000.0)
     state = sensor_init(params)
     good, state = sensor_step(params, state, np.ones(6), 0.001)
     bad_in = np.array([np.nan, 1.0, 1.0, 1.0, np.inf, 1.0])
@@ -228,7 +230,7 @@ def test_non_finite_input_is_rejected_and_held():
 
 
 def test_time_checks():
-    params = ForceSensorParams(sample_rate_hz=1000.0)
+    params = SensorSpec(sample_rate_hz=1000.0)
     _, state = sensor_step(params, sensor_init(params), np.zeros(6), 0.010)
     with pytest.raises(ValueError, match="^t"):
         sensor_step(params, state, np.zeros(6), 0.005)
@@ -245,10 +247,10 @@ def test_time_checks():
         ({"bias": [0, 0, np.nan, 0, 0, 0]}, "bias"),
         ({"noise_std": [0, 0, -1.0, 0, 0, 0]}, "noise_std"),
         ({"noise_std": np.full(6, np.inf)}, "noise_std"),
-        ({"time_constant": -0.1}, "time_constant"),
-        ({"time_constant": np.nan}, "time_constant"),
-        ({"saturation": np.zeros(6)}, "saturation"),
+        ({"time_constant_s": -0.1}, "time_constant_s"),
+        ({"time_constant_s": np.nan}, "time_constant_s"),
         ({"saturation": [1, 1, -1, 1, 1, 1]}, "saturation"),
+        ({"saturation": [1, 1, np.inf, 1, 1, 1]}, "saturation"),  # none is 0, not inf
         ({"saturation": [1, 1, -np.inf, 1, 1, 1]}, "saturation"),
         ({"saturation": [1, 1, np.nan, 1, 1, 1]}, "saturation"),
         ({"saturation": np.ones(5)}, "saturation"),
@@ -263,18 +265,34 @@ def test_time_checks():
 )
 def test_params_validation(kwargs, field):
     with pytest.raises(ValueError, match=f"^{field}"):
-        ForceSensorParams(**kwargs)
+        SensorSpec(**kwargs)
 
 
 def test_params_defaults_are_an_ideal_sensor():
-    p = ForceSensorParams()
+    p = SensorSpec()
     assert np.array_equal(p.bias, np.zeros(6)) and np.array_equal(p.noise_std, np.zeros(6))
-    assert np.all(np.isposinf(p.saturation)) and p.time_constant == 0.0
+    assert p.saturation == (0.0,) * 6 and np.all(np.isposinf(p.limit))  # 0: no limit
+    assert p.time_constant_s == 0.0 and filter_factor(p) == 0.0
     assert p.sample_rate_hz == 8000.0
 
 
+def test_limit_is_inf_exactly_where_the_saturation_is_zero():
+    p = SensorSpec(saturation=(5.0, 0.0, 20.0, 0.0, 1.5, 0.0))
+    assert p.limit == (5.0, math.inf, 20.0, math.inf, 1.5, math.inf)
+
+
+def test_filter_factor_is_the_exact_discretisation():
+    p = SensorSpec(time_constant_s=0.002, sample_rate_hz=1000.0)
+    assert filter_factor(p) == math.exp(-0.5)  # exp(-1 / (rate T))
+
+
+def test_the_old_parameter_class_is_refused_by_type():
+    with pytest.raises(TypeError, match="^params: expected a SensorSpec"):
+        sensor_init({"time_constant": 0.1})  # type: ignore[arg-type]
+
+
 def test_init_validation():
-    params = ForceSensorParams()
+    params = SensorSpec()
     with pytest.raises(ValueError, match="^wrench_p0"):
         sensor_init(params, wrench_p0=np.zeros(3))
     with pytest.raises(ValueError, match="^t0"):

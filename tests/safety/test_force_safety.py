@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 
 from uvms.arms import zebra_zero
-from uvms.contact import ForceSensorParams, sensor_init, sensor_step
+from uvms.contact import sensor_init, sensor_step
 from uvms.control import ArmController, ArmInputs
 from uvms.faults import Fault
 from uvms.frames import pose_in_world, zenom_mounting
 from uvms.scenarios import load_scenario_with_overrides
-from uvms.scenarios.schema import ArmSpec, Gains
+from uvms.scenarios.schema import ArmSpec, Gains, SensorSpec
 from uvms.sim import simulate
 from uvms.tasks import Reference
 
@@ -134,9 +134,9 @@ def test_non_finite_frames_in_a_simulated_run_stop_it_at_once(monkeypatch):
 @pytest.mark.parametrize(
     "params",
     [
-        ForceSensorParams(bias=np.full(6, 1e308), time_constant=0.002),
-        ForceSensorParams(bias=np.full(6, 1e308)),
-        ForceSensorParams(noise_std=np.full(6, 1e308), time_constant=0.002, seed=3),
+        SensorSpec(bias=np.full(6, 1e308), time_constant_s=0.002),
+        SensorSpec(bias=np.full(6, 1e308)),
+        SensorSpec(noise_std=np.full(6, 1e308), time_constant_s=0.002, seed=3),
     ],
     ids=["filter-overflow", "no-filter-overflow", "noise-overflow"],
 )

@@ -5,9 +5,9 @@ from uvms.contact.pushes import Push, push_force
 from uvms.contact.reaction import planar_wrench, wrench_on_vehicle
 from uvms.contact.sensor import (
     ForceReading,
-    ForceSensorParams,
     ForceSensorState,
     contact_wrench_in_wrist,
+    filter_factor,
     sensor_init,
     sensor_step,
 )
@@ -22,7 +22,7 @@ __all__ = [
     "Contact",
     "contact",
     "contact_wrench_in_wrist",
-    "ForceSensorParams",
+    "filter_factor",
     "ForceSensorState",
     "ForceReading",
     "sensor_init",

@@ -11,12 +11,16 @@ Sensor model, one sample: true wrench + bias + Gaussian white noise -> first-ord
 only at the instants ``k / sample_rate_hz`` (k integer, no float drift); between them the last
 output is held (sample and hold). Parameters and state are apart: :func:`sensor_step` returns
 a new state and never changes the one it is given.
+
+The parameters are the scenario's own :class:`uvms.scenarios.schema.SensorSpec` (``[sensor]``,
+declared once there): saturation 0 means no limit on that axis, as in the file.
 """
 
 from __future__ import annotations
 
+import functools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -30,7 +34,7 @@ from uvms.scenarios.schema import SensorSpec
 
 __all__ = [
     "contact_wrench_in_wrist",
-    "ForceSensorParams",
+    "filter_factor",
     "ForceSensorState",
     "ForceReading",
     "sensor_init",
@@ -55,68 +59,26 @@ def contact_wrench_in_wrist(
     return np.array(contact_kernels.wrench_wrist(R, floats(x_p_w), floats(x_c_w), floats(force_w)))
 
 
-def _saturation(value: object) -> np.ndarray:
-    """``value`` as (6,) limits, each > 0 or +inf (no limit on that axis)."""
-    if isinstance(value, str | bytes):
-        return _validate.vector("saturation", value, 6)  # raises: not numbers
-    try:
-        raw = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        return _validate.vector("saturation", value, 6)  # raises: not numbers
-    is_inf = np.isposinf(raw)
-    finite = _validate.vector("saturation", np.where(is_inf, 1.0, raw), 6)
-    for i, v in enumerate(finite):
-        _validate.positive(f"saturation[{i}]", v)
-    out = np.where(is_inf, math.inf, finite)
-    out.setflags(write=False)
-    return out
+def filter_factor(spec: SensorSpec) -> float:
+    """The filter's factor per sample, ``a = exp(-1 / (rate T))`` of the first-order low-pass
+    1 / (T s + 1) of (6.2) discretised exactly at ``spec.sample_rate_hz`` (T =
+    ``spec.time_constant_s``, s); 0 without filter (T = 0: ``y = u``)."""
+    T = spec.time_constant_s
+    return math.exp(-1.0 / (spec.sample_rate_hz * T)) if T > 0.0 else 0.0
 
 
-@dataclass(frozen=True, eq=False)
-class ForceSensorParams:
-    """Parameters of the force/torque sensor model (section 6.2), wrench order ``[f; m]``.
+@functools.lru_cache(maxsize=64)
+def _kernel_args(spec: SensorSpec) -> tuple[np.record, np.ndarray, float]:
+    """The kernels' numbers of ``spec`` (hashable, frozen): its record, the (6,) limits
+    (:attr:`SensorSpec.limit`, inf: none) and the filter factor; made once per spec (the
+    kernels only read them)."""
+    return records.record(spec), np.array(spec.limit, dtype=float), filter_factor(spec)
 
-    bias: (6,) constant offset added to the true wrench (N, N m).
-    noise_std: (6,) standard deviation of the Gaussian white noise added per sample, >= 0.
-    time_constant: T >= 0 of the first-order low-pass (s); 0 switches the filter off.
-    saturation: (6,) symmetric limits, each > 0, or +inf for no limit (N, N m).
-    sample_rate_hz: > 0, rate of new samples (Hz); the JR3 samples up to 8 kHz.
-    seed: integer >= 0 for the noise generator (numpy PCG64).
-    The thesis gives no noise or filter figures: the defaults are an ideal sensor.
-    """
 
-    bias: np.ndarray = field(default_factory=lambda: np.zeros(6))
-    noise_std: np.ndarray = field(default_factory=lambda: np.zeros(6))
-    time_constant: float = 0.0
-    saturation: np.ndarray = field(default_factory=lambda: np.full(6, math.inf))
-    sample_rate_hz: float = 8000.0
-    seed: int = 0
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "bias", _validate.vector("bias", self.bias, 6))
-        std = _validate.vector("noise_std", self.noise_std, 6)
-        for i, v in enumerate(std):
-            _validate.non_negative(f"noise_std[{i}]", v)
-        object.__setattr__(self, "noise_std", std)
-        object.__setattr__(
-            self, "time_constant", _validate.non_negative("time_constant", self.time_constant)
-        )
-        object.__setattr__(self, "saturation", _saturation(self.saturation))
-        object.__setattr__(
-            self, "sample_rate_hz", _validate.positive("sample_rate_hz", self.sample_rate_hz)
-        )
-        seed = _validate.non_negative("seed", self.seed)
-        if seed != int(seed):
-            raise ValueError(f"seed: must be an integer, got {self.seed!r}")
-        object.__setattr__(self, "seed", int(seed))
-        # the kernels' numbers: the [sensor] record, the limits, the filter factor a
-        spec = SensorSpec(tuple(self.bias), tuple(self.noise_std), self.time_constant,
-                          (0.0,) * 6, self.sample_rate_hz, self.seed)  # fmt: skip
-        object.__setattr__(self, "_record", records.record(spec))
-        object.__setattr__(self, "_limit", np.array(self.saturation, dtype=float))
-        T = self.time_constant
-        a = math.exp(-1.0 / (self.sample_rate_hz * T)) if T > 0.0 else 0.0
-        object.__setattr__(self, "_a", a)
+def _checked(params: object) -> SensorSpec:
+    if not isinstance(params, SensorSpec):
+        raise TypeError(f"params: expected a SensorSpec, got {type(params).__name__}")
+    return params
 
 
 @dataclass(frozen=True, eq=False)
@@ -175,25 +137,27 @@ def _state_of(ss: np.record, rng_state: dict[str, Any]) -> ForceSensorState:
 
 
 def sensor_init(
-    params: ForceSensorParams, t0: float = 0.0, wrench_p0: np.ndarray | None = None
+    params: SensorSpec, t0: float = 0.0, wrench_p0: np.ndarray | None = None
 ) -> ForceSensorState:
     """Sensor at rest at time ``t0`` (s) under the true wrench ``wrench_p0`` (6,), default zero.
 
-    The filter starts in steady state, ``y = wrench_p0 + bias`` (noise-free); the noise
-    generator is seeded with ``params.seed``.
+    params: the sensor (:class:`uvms.scenarios.schema.SensorSpec`). The filter starts in
+    steady state, ``y = wrench_p0 + bias`` (noise-free); the noise generator is seeded with
+    ``params.seed``.
     """
+    record, limit, _ = _kernel_args(_checked(params))
     t0 = _validate.finite_scalar("t0", t0)
     w0 = np.zeros(6) if wrench_p0 is None else _validate.vector("wrench_p0", wrench_p0, 6)
     ss = sensor_kernels.init_sensor_state()
-    sensor_kernels.sensor_init(ss, params._record, params._limit, floats(w0),
-                               t0)  # fmt: skip
+    sensor_kernels.sensor_init(ss, record, limit, floats(w0), t0)
     return _state_of(ss, np.random.PCG64(params.seed).state)
 
 
 def sensor_step(
-    params: ForceSensorParams, state: ForceSensorState, wrench_true_p: np.ndarray, t: float
+    params: SensorSpec, state: ForceSensorState, wrench_true_p: np.ndarray, t: float
 ) -> tuple[ForceReading, ForceSensorState]:
-    """Advance the sensor to time ``t`` (s) and read it.
+    """Advance the sensor ``params`` (:class:`uvms.scenarios.schema.SensorSpec`) to time ``t``
+    (s) and read it.
 
     wrench_true_p: (6,) true wrench on the tool, wrist frame p, about the wrist centre (N, N m),
     as from :func:`contact_wrench_in_wrist`. A sample is due when ``k = floor(t * rate)``
@@ -212,6 +176,7 @@ def sensor_step(
     shape, a non-finite ``t`` or a ``t`` before the last sample raise ``ValueError``.
     Returns ``(reading, new_state)``.
     """
+    record, limit, a = _kernel_args(_checked(params))
     t = _validate.finite_scalar("t", t)
     w = np.array(wrench_true_p, dtype=float)
     if w.shape != (6,):
@@ -228,8 +193,7 @@ def sensor_step(
     bit_gen.state = state.rng_state
     noise = np.random.Generator(bit_gen).standard_normal((1, 6))  # this sample's draw
     ss = _record_of(state)
-    sensor_kernels.sensor_step(ss, params._record, params._limit, params._a,
-                               floats(w), t, noise)  # fmt: skip
+    sensor_kernels.sensor_step(ss, record, limit, a, floats(w), t, noise)
     if ss.noise_i == 0.0:  # not taken: the filter would overflow (state and noise kept)
         return ForceReading(state.output, state.saturated, False, True), state
     new_state = _state_of(ss, bit_gen.state)

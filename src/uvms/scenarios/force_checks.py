@@ -38,12 +38,11 @@ def check_force_set_point(scenario: Any) -> None:
             "protective stop would end the run at contact (lower task.force_n or raise "
             "arm.force_limit_n)"
         )
-    sat = [float(v) for v in scenario.sensor.saturation[:3]]
+    sat = scenario.sensor.limit[:3]  # inf: no limit (SensorSpec.limit)
     if scenario.arm.urdf is None:
-        axes, reach = (2,), sat[2] if sat[2] > 0.0 else math.inf
+        axes, reach = (2,), sat[2]
     else:
-        axes = (0, 1, 2)
-        reach = math.hypot(*sat) if all(s > 0.0 for s in sat) else math.inf
+        axes, reach = (0, 1, 2), math.hypot(*sat)  # inf when any channel has no limit
     if f_d >= reach:
         names = ", ".join(f"{_AXES[i]} = {sat[i]:g} N" for i in axes)
         raise ValueError(

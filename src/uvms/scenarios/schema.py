@@ -6,6 +6,14 @@ edge in degrees with a ``_deg`` suffix, times with ``_s``. Every default is the 
 (tables 7.1-7.3, 6.1, appendix D) or, where the thesis gives none, a stated assumption.
 Constructors validate and raise ``ValueError`` naming the field; :mod:`uvms.scenarios.load`
 prefixes the dotted path of the table.
+
+These dataclasses are also the parameters of the NumPy-side functions (the Nomad, the reduced
+ROV, the sensor, the pushes: :mod:`uvms.vehicles`, :mod:`uvms.contact`): one declaration.
+
+"None" (no limit, not checked) is written 0, in the file and in these dataclasses alike
+(``sensor.saturation``, ``vehicle.tau_max``, ``arm.qdd_max_deg_s2``, ...). The one kernel
+argument that takes +inf for none, the sensor's saturation, gets it from
+:attr:`SensorSpec.limit`, the only place the 0 becomes inf.
 """
 
 from __future__ import annotations
@@ -574,10 +582,17 @@ class ThrusterSpec:
 
 @dataclass(frozen=True)
 class SensorSpec:
-    """The wrist force/torque sensor (6.2); see :class:`uvms.contact.ForceSensorParams`.
+    """The wrist force/torque sensor (6.2): the run's, and the parameters of
+    :func:`uvms.contact.sensor_step`. Wrench order [f; m] in the wrist frame p (N, N m).
 
-    Order [f; m] in the wrist frame (N, N m). The thesis gives no noise figures: the defaults
-    of the built-in scenarios are stated there. saturation: 0 means no limit on that axis.
+    bias: (6,) constant offset added to the true wrench (N, N m). noise_std: (6,) standard
+    deviation of the Gaussian white noise added per sample, each >= 0. time_constant_s:
+    T >= 0 of the first-order low-pass (s); 0 switches the filter off. saturation: (6,)
+    symmetric limits (N, N m), each >= 0; 0 means no limit on that axis (:attr:`limit`: the
+    kernels' form, +inf there). sample_rate_hz: > 0, the rate of new samples (Hz); the JR3
+    samples up to 8 kHz. seed: integer >= 0 for the noise generator (numpy PCG64). The thesis
+    gives no noise or filter figures: the defaults are an ideal sensor, and the built-in
+    scenarios state theirs.
     """
 
     bias: tuple[float, ...] = (0.0,) * 6
@@ -601,6 +616,12 @@ class SensorSpec:
             raise ValueError(f"seed: expected an integer >= 0, got {self.seed!r}")
         if self.seed >= 2**63:
             raise ValueError(f"seed: must be < 2**63, got {self.seed!r}")
+
+    @property
+    def limit(self) -> tuple[float, ...]:
+        """(6,) the saturation as the kernels take it (N, N m): ``saturation`` with +inf where
+        it is 0 (no limit). The one place where the file's 0 becomes inf."""
+        return tuple(math.inf if v == 0.0 else v for v in self.saturation)
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ from uvms.arms.chain_params import ChainParams, chain_record_dtype
 from uvms.arms.select import check_fits
 from uvms.arms.urdf import UrdfArm
 from uvms.arms.zebra_zero import ZebraZero
-from uvms.contact import Cylinder, ForceSensorParams, Plane
+from uvms.contact import Cylinder, Plane, filter_factor
 from uvms.faults import state_bounds
 from uvms.frames import Mounting, pose_in_world
 from uvms.kernels import chain, linalg, records, zebra
@@ -42,6 +42,7 @@ from uvms.scenarios.schema import (
     PushSpec,
     RovSpec,
     Scenario,
+    SensorSpec,
     SurfaceSpec,
     ThrusterSpec,
 )
@@ -120,14 +121,10 @@ def build_surface(spec: SurfaceSpec) -> Plane | Cylinder | None:
     return None
 
 
-def sensor_params(s: Scenario) -> ForceSensorParams:
-    """The sensor of the scenario's [sensor] table (saturation 0 -> no limit, inf)."""
-    sp = s.sensor
-    sat = [math.inf if v == 0 else v for v in sp.saturation]
-    return ForceSensorParams(
-        np.array(sp.bias), np.array(sp.noise_std), sp.time_constant_s, np.array(sat),
-        sp.sample_rate_hz, sp.seed,
-    )  # fmt: skip
+def sensor_params(s: Scenario) -> SensorSpec:
+    """The sensor of the scenario: its [sensor] table itself, as :func:`uvms.contact.sensor_step`
+    takes it (saturation 0: no limit; the kernels' +inf is :attr:`SensorSpec.limit`)."""
+    return s.sensor
 
 
 def preferred_posture(arm: Arm, posture: str, q0: np.ndarray | None = None) -> np.ndarray:
@@ -341,14 +338,12 @@ def build_params(s: Scenario, arm: Arm, mounting: Mounting) -> Params:
         point, normal, radius = floats(surface.point), floats(surface.axis), float(surface.radius)
         fallback = floats(surface.fallback_normal)
     t = s.task
-    T = sensor.time_constant
     derived = Derived(
         dt=dt, n_arm=n_arm, n_veh=n_veh, n_ticks=n_ticks, tip_stiffness=s.tip_stiffness,
         q0=floats(q0), eta0=floats(eta0),
         surface_point=point, surface_normal=normal, surface_radius=radius,
         surface_fallback=fallback,
-        sensor_limit=floats(sensor.saturation),
-        sensor_a=math.exp(-1.0 / (sensor.sample_rate_hz * T)) if T > 0.0 else 0.0,
+        sensor_limit=sensor.limit, sensor_a=filter_factor(sensor),
         nomad_exp=math.exp(-dt / s.nomad.tau_s), nomad_expm1=math.expm1(-dt / s.nomad.tau_s),
         x0=floats(T_we0[:3, 3]), R0=floats(T_we0[:3, :3]),
         circle_point=point if isinstance(surface, Cylinder) else _Z3,
