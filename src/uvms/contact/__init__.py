@@ -1,7 +1,7 @@
 """Contact and sensing: surfaces, the compliant tip, the wrist force/torque sensor, pushes
 and the reaction wrench on the vehicle (thesis section 5, 6.2, appendix D.3, Eq. 4.51)."""
 
-from uvms.contact.pushes import Push, push_force
+from uvms.contact.pushes import push_force, push_profile
 from uvms.contact.reaction import planar_wrench, wrench_on_vehicle
 from uvms.contact.sensor import (
     ForceReading,
@@ -27,7 +27,7 @@ __all__ = [
     "ForceReading",
     "sensor_init",
     "sensor_step",
-    "Push",
+    "push_profile",
     "push_force",
     "wrench_on_vehicle",
     "planar_wrench",

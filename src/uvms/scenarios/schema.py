@@ -626,7 +626,14 @@ class SensorSpec:
 
 @dataclass(frozen=True)
 class PushSpec:
-    """An external push on the tool (a person with a board, chapter 8), force in w (N)."""
+    """An external push on the tool (a person with a board, chapter 8), in the world frame w;
+    also the parameters of :func:`uvms.contact.push_force`.
+
+    t_start_s: start time (s), >= 0. duration_s: > 0, total length of the push, ramps
+    included (s). force_n: (3,) force on the tool on the flat top, in w (N). rise_s: length of
+    each raised-cosine ramp, ``0 <= 2 rise_s <= duration_s`` (s); 0 gives a rectangular push
+    on ``[t_start_s, t_start_s + duration_s)``. The thesis gives no profile (8.1.1, 8.1.2).
+    """
 
     t_start_s: float = 5.0
     duration_s: float = 10.0
