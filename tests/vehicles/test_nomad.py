@@ -7,6 +7,7 @@ import pytest
 from nomad_reference import nomad_ode
 
 from uvms.frames import R_wv
+from uvms.scenarios.schema import NomadSpec
 from uvms.spatial import rot_x
 from uvms.vehicles.integrate import rk4_step
 from uvms.vehicles.nomad import NomadParams, NomadState, nomad_step, rov_emulation_command
@@ -196,3 +197,16 @@ def test_step_validation():
         nomad_step(NomadParams(), NomadState(), np.zeros(3), 0.0)
     with pytest.raises(ValueError, match="^cmd_w"):
         nomad_step(NomadParams(), NomadState(), np.zeros(2), 0.1)
+
+
+def test_the_parameters_are_the_scenario_s_nomad_table():
+    """One declaration: NomadParams is the schema's NomadSpec, and each value its own record:
+    a slower lag moves less in the same step (first step at the lag, below a_max)."""
+    assert NomadParams is NomadSpec
+    cmd = np.array([0.05, 0.0, 0.0])  # |c| / tau_s < a_max: the lag alone
+    fast = nomad_step(NomadSpec(tau_s=0.05), NomadState(), cmd, 0.01).eta_dot[0]
+    slow = nomad_step(NomadSpec(tau_s=0.5), NomadState(), cmd, 0.01).eta_dot[0]
+    assert fast == pytest.approx(0.05 * -np.expm1(-0.01 / 0.05), rel=1e-12)
+    assert slow == pytest.approx(0.05 * -np.expm1(-0.01 / 0.5), rel=1e-12)
+    with pytest.raises(TypeError, match="^params: expected a NomadSpec"):
+        nomad_step({"tau_s": 0.05}, NomadState(), cmd, 0.01)  # type: ignore[arg-type]

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy.optimize import root
 
+from uvms.scenarios.schema import RovSpec
 from uvms.vehicles import rov3
 from uvms.vehicles.integrate import rk4_step
 from uvms.vehicles.rov3 import Rov3Params
@@ -45,8 +46,8 @@ def test_defaults_are_table_6_1():
 
 def test_params_are_read_only():
     p = Rov3Params()
-    with pytest.raises(ValueError):
-        p.m[0] = 1.0
+    with pytest.raises(TypeError):
+        p.m[0] = 1.0  # a tuple
     with pytest.raises(AttributeError):
         p.m = np.ones(3)  # type: ignore[misc]
 
@@ -170,12 +171,12 @@ def test_long_integration_reaches_steady_velocity(tau):
 @pytest.mark.parametrize(
     ("kwargs", "field"),
     [
-        ({"m": (215.0, -1.0, 80.0)}, r"m\[1\]"),
+        ({"m": (215.0, -1.0, 80.0)}, "m: each entry must be > 0"),
         ({"m": (215.0, 265.0)}, "m"),
         ({"m": (np.nan, 265.0, 80.0)}, "m"),
-        ({"d_lin": (70.0, 100.0, 0.0)}, r"d_lin\[2\]"),
+        ({"d_lin": (70.0, 100.0, 0.0)}, "d_lin: each entry must be > 0"),
         ({"d_lin": "abc"}, "d_lin"),
-        ({"d_quad": (-1.0, 200.0, 100.0)}, r"d_quad\[0\]"),
+        ({"d_quad": (-1.0, 200.0, 100.0)}, "d_quad: each entry must be >= 0"),
         ({"d_quad": (1.0, np.inf, 100.0)}, "d_quad"),
     ],
 )
@@ -205,3 +206,14 @@ def test_straight_surge_loses_stability_at_munk_threshold():
             ]
         )
         assert (np.max(np.linalg.eigvals(J).real) < 0.0) == stable
+
+
+def test_the_parameters_are_the_scenario_s_rov_table():
+    """One declaration: Rov3Params is the schema's RovSpec, and each value its own record."""
+    assert Rov3Params is RovSpec
+    tau = np.array([10.0, -4.0, 2.0])
+    light = RovSpec(m=(1.0, 2.0, 4.0))
+    np.testing.assert_allclose(rov3.nu_dot(light, np.zeros(3), tau), tau / (1.0, 2.0, 4.0))
+    np.testing.assert_allclose(rov3.nu_dot(RovSpec(), np.zeros(3), tau), tau / (215, 265, 80))
+    with pytest.raises(TypeError, match="^p: expected a RovSpec"):
+        rov3.nu_dot({"m": (1.0, 2.0, 4.0)}, np.zeros(3), tau)  # type: ignore[arg-type]

@@ -512,6 +512,10 @@ class RovSpec:
     curve and lag; the BlueROV2 Heavy only).
     current_w: the ocean current in w (m/s), constant and irrotational (3.1 on the relative
     velocity); in the plane (z = 0) for the reduced model.
+    The reduced model's ``m`` (m1, m2, m6: kg, kg, kg m^2), ``d_lin`` (N s/m, N s/m,
+    N m s/rad) and ``d_quad`` (N s^2/m^2, N s^2/m^2, N m s^2/rad^2), table 6.1's 185 kg ROV of
+    Fjellstad & Fossen (1994), are also the parameters of :mod:`uvms.vehicles.rov3` (its
+    ``Rov3Params`` is this class, with model = "reduced").
     """
 
     m: tuple[float, float, float] = (215.0, 265.0, 80.0)
@@ -552,7 +556,17 @@ class RovSpec:
 
 @dataclass(frozen=True)
 class NomadSpec:
-    """The Nomad's velocity loop (fig. 3.4); see :class:`uvms.vehicles.NomadParams`."""
+    """The Nomad XR4000's velocity loop (fig. 3.4); also the parameters of
+    :mod:`uvms.vehicles.nomad` (its ``NomadParams`` is this class).
+
+    tau_s: time constant of the first-order lag (s). The thesis gives no number (fig. 3.4 only
+    calls the response fast); 0.08 s is an assumption in the 0.05-0.1 s range of the spec.
+    v_max: translational speed limit (m/s); a_max: translational acceleration limit (m/s^2);
+    omega_max: yaw-rate limit (rad/s); alpha_max: yaw acceleration limit (rad/s^2); each > 0.
+    The defaults (1 m/s, 2 m/s^2, 3 rad/s, 6 rad/s^2) are assumptions of the order of an
+    indoor holonomic base of the XR4000's size and class, not manufacturer data; the thesis's
+    experiments stay well below them (vehicle speeds of tenths of m/s).
+    """
 
     tau_s: float = 0.08
     v_max: float = 1.0

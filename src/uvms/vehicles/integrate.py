@@ -113,7 +113,7 @@ def rk4_stable_dt_rov3(p: Rov3Params, nu_max: object) -> float:
     out. nu_max: scalar or (3,) (m/s, m/s, rad/s), >= 0.
     """
     v = _speeds("nu_max", nu_max, 3)
-    lam = (p.d_lin + 2.0 * p.d_quad * v) / p.m
+    lam = (np.array(p.d_lin) + 2.0 * np.array(p.d_quad) * v) / np.array(p.m)
     return float(RK4_REAL_AXIS_LIMIT / np.max(lam))
 
 

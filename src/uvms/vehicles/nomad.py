@@ -16,11 +16,14 @@ more and then exponentially; :func:`nomad_step` integrates this exactly (no step
 
 The model is written once, in the kernel :func:`uvms.kernels.nomad.nomad_step` (saturation,
 the exact lagged step); :func:`nomad_step` here is its wrapper for NumPy callers, and
-:func:`rov_emulation_command` the command of fig. 3.5 by :func:`uvms.kernels.linalg.mv`.
+:func:`rov_emulation_command` the command of fig. 3.5 by :func:`uvms.kernels.linalg.mv`. Its
+parameters are declared once, as the scenario's ``[nomad]`` table
+(:class:`uvms.scenarios.schema.NomadSpec`; :data:`NomadParams` is that class).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -30,33 +33,24 @@ from uvms import _validate
 from uvms.kernels import linalg, records
 from uvms.kernels import nomad as nomad_kernels
 from uvms.kernels.records import floats
+from uvms.scenarios.schema import NomadSpec
 
 __all__ = ["NomadParams", "NomadState", "nomad_step", "rov_emulation_command"]
 
 
-@dataclass(frozen=True, eq=False)
-class NomadParams:
-    """Velocity loop of the Nomad XR4000 (fig. 3.4).
+NomadParams = NomadSpec
+"""The Nomad's velocity loop (fig. 3.4): the schema's :class:`uvms.scenarios.schema.NomadSpec`
+itself (tau_s, v_max, omega_max, a_max, alpha_max; defaults and validation there)."""
 
-    tau_s: time constant of the first-order lag (s). The thesis gives no number (fig. 3.4 only
-        calls the response fast); 0.08 s is an assumption in the 0.05-0.1 s range of the spec.
-    v_max: translational speed limit (m/s); a_max: translational acceleration limit (m/s^2);
-    omega_max: yaw-rate limit (rad/s); alpha_max: yaw acceleration limit (rad/s^2).
-        The defaults (1 m/s, 2 m/s^2, 3 rad/s, 6 rad/s^2) are assumptions of the order of an
-        indoor holonomic base of the XR4000's size and class, not manufacturer data; the
-        thesis's experiments stay well below them (vehicle speeds of tenths of m/s).
-    """
 
-    tau_s: float = 0.08
-    v_max: float = 1.0
-    omega_max: float = 3.0
-    a_max: float = 2.0
-    alpha_max: float = 6.0
+_records = functools.lru_cache(maxsize=64)(records.record)  # per value of a frozen spec
 
-    def __post_init__(self) -> None:
-        for name in ("tau_s", "v_max", "omega_max", "a_max", "alpha_max"):
-            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
-        object.__setattr__(self, "_record", records.record(self))  # the kernels' record
+
+def _record(params: NomadSpec) -> np.record:
+    """The kernels' record of ``params``, made once per value (the kernel only reads it)."""
+    if not isinstance(params, NomadSpec):
+        raise TypeError(f"params: expected a NomadSpec, got {type(params).__name__}")
+    return _records(params)
 
 
 @dataclass(frozen=True, eq=False)
@@ -75,7 +69,7 @@ class NomadState:
         object.__setattr__(self, "eta_dot", _validate.vector("eta_dot", self.eta_dot, 3))
 
 
-def nomad_step(params: NomadParams, state: NomadState, cmd_w: np.ndarray, dt: float) -> NomadState:
+def nomad_step(params: NomadSpec, state: NomadState, cmd_w: np.ndarray, dt: float) -> NomadState:
     """Advance the Nomad by dt (s) with the command held constant (zero-order hold), exactly.
 
     The planar velocity and the yaw rate each move straight towards the saturated command:
@@ -83,14 +77,16 @@ def nomad_step(params: NomadParams, state: NomadState, cmd_w: np.ndarray, dt: fl
     ``e(t) = e(t1) exp(-(t - t1)/tau_s)``; the pose gets the exact integral of that velocity.
     Hence any dt is stable and ``nomad_step(dt)`` equals two ``nomad_step(dt / 2)``.
 
-    cmd_w: (3,) world velocity command (m/s, m/s, rad/s), e.g. from
-    :func:`rov_emulation_command`. Returns the new :class:`NomadState`.
+    params: the velocity loop (:class:`uvms.scenarios.schema.NomadSpec`). cmd_w: (3,) world
+    velocity command (m/s, m/s, rad/s), e.g. from :func:`rov_emulation_command`. Returns the
+    new :class:`NomadState`.
     """
+    record = _record(params)
     dt = _validate.positive("dt", dt)
     c = _validate.vector("cmd_w", cmd_w, 3)
     eta, eta_dot = np.array(state.eta, dtype=float), np.array(state.eta_dot, dtype=float)
     x = -dt / params.tau_s
-    nomad_kernels.nomad_step(params._record, eta, eta_dot, (float(c[0]), float(c[1]),
+    nomad_kernels.nomad_step(record, eta, eta_dot, (float(c[0]), float(c[1]),
                              float(c[2])), dt, math.exp(x), math.expm1(x))  # fmt: skip
     return NomadState(eta=eta, eta_dot=eta_dot)
 

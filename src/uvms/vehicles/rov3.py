@@ -13,54 +13,44 @@ the caller adds the contact term ``tau_E`` of (3.8) into it.
 The model itself is written once, in the kernel :func:`uvms.kernels.rov.nu_dot` (and its RK4
 step :func:`uvms.kernels.rov.rk4_nu`); :func:`nu_dot` here is its wrapper for NumPy callers.
 :func:`steady_velocity` and :func:`kinetic_energy` are analyses of the model (its equilibrium
-and its energy), not the model.
+and its energy), not the model. Its parameters are declared once, as the scenario's ``[rov]``
+table (:class:`uvms.scenarios.schema.RovSpec`; :data:`Rov3Params` is that class).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import functools
 
 import numpy as np
 
-from uvms import _validate
 from uvms.kernels import records
 from uvms.kernels import rov as rov_kernels
+from uvms.scenarios.schema import RovSpec
 
 __all__ = ["Rov3Params", "nu_dot", "steady_velocity", "kinetic_energy"]
 
 
-@dataclass(frozen=True, eq=False)
-class Rov3Params:
-    """Parameters of the reduced ROV model (3.13), (3.14); defaults are table 6.1.
+Rov3Params = RovSpec
+"""The reduced ROV's parameters (3.13), (3.14): the schema's :class:`uvms.scenarios.schema.RovSpec`
+itself (m, d_lin, d_quad, each (3,); defaults table 6.1, validation there), with
+``model = "reduced"`` and no current (this module's model has neither)."""
 
-    The defaults are the 185 kg ROV of Fjellstad & Fossen (1994) as tabulated in the thesis.
-
-    m: (3,) ``(m1, m2, m6)``: inertia in surge, sway (kg) and yaw (kg m^2), added mass included.
-    d_lin: (3,) ``(d̄1, d̄2, d̄6)``: linear damping (N s/m, N s/m, N m s/rad), each > 0 so that
-        D(nu) is positive definite (3.5b).
-    d_quad: (3,) ``(d1, d2, d6)``: quadratic damping (N s^2/m^2, N s^2/m^2, N m s^2/rad^2), >= 0.
-    """
-
-    m: np.ndarray = (215.0, 265.0, 80.0)  # type: ignore[assignment]
-    d_lin: np.ndarray = (70.0, 100.0, 50.0)  # type: ignore[assignment]
-    d_quad: np.ndarray = (100.0, 200.0, 100.0)  # type: ignore[assignment]
-
-    def __post_init__(self) -> None:
-        m = _validate.vector("m", self.m, 3)
-        d_lin = _validate.vector("d_lin", self.d_lin, 3)
-        d_quad = _validate.vector("d_quad", self.d_quad, 3)
-        for i in range(3):
-            _validate.positive(f"m[{i}]", m[i])
-            _validate.positive(f"d_lin[{i}]", d_lin[i])
-            _validate.non_negative(f"d_quad[{i}]", d_quad[i])
-        object.__setattr__(self, "m", m)
-        object.__setattr__(self, "d_lin", d_lin)
-        object.__setattr__(self, "d_quad", d_quad)
-        # the kernels' record of these parameters (fields m, d_lin, d_quad), built once
-        object.__setattr__(self, "_record", records.record(self))
+_records = functools.lru_cache(maxsize=64)(records.record)  # per value of a frozen spec
 
 
-def nu_dot(p: Rov3Params, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
+def _record(p: RovSpec) -> np.record:
+    """The kernels' record of ``p``, made once per value (the kernel only reads it)."""
+    if not isinstance(p, RovSpec):
+        raise TypeError(f"p: expected a RovSpec, got {type(p).__name__}")
+    if p.model != "reduced" or any(p.current_w):
+        raise ValueError(
+            f'p: the reduced model (3.12)-(3.14) takes model = "reduced" and current_w = 0, '
+            f"got model = {p.model!r}, current_w = {p.current_w!r}"
+        )
+    return _records(p)
+
+
+def nu_dot(p: RovSpec, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Body acceleration from ``M nu_dot + C(nu) nu + D(nu) nu = tau``, Eq. (3.8) with g = 0,
     by the kernel :func:`uvms.kernels.rov.nu_dot`.
 
@@ -71,10 +61,10 @@ def nu_dot(p: Rov3Params, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """
     u, v, r = (float(x) for x in np.asarray(nu, dtype=float).reshape(3))
     t0, t1, t2 = (float(x) for x in np.asarray(tau, dtype=float).reshape(3))
-    return np.array(rov_kernels.nu_dot(p._record, (u, v, r), (t0, t1, t2)))
+    return np.array(rov_kernels.nu_dot(_record(p), (u, v, r), (t0, t1, t2)))
 
 
-def steady_velocity(p: Rov3Params, tau: np.ndarray) -> np.ndarray:
+def steady_velocity(p: RovSpec, tau: np.ndarray) -> np.ndarray:
     """Velocity that solves ``D(nu) nu = tau`` axis by axis, in closed form (Eq. 3.14).
 
     Each axis solves ``d_i |x| x + d̄_i x = t``, so ``x = 2 t / (d̄_i + sqrt(d̄_i^2 + 4 d_i |t|))``
@@ -86,10 +76,11 @@ def steady_velocity(p: Rov3Params, tau: np.ndarray) -> np.ndarray:
     tau: (3,) constant force and torque in frame v (N, N, N m). Returns (3,) nu (m/s, m/s, rad/s).
     """
     tau = np.asarray(tau, dtype=float)
-    return 2.0 * tau / (p.d_lin + np.sqrt(p.d_lin**2 + 4.0 * p.d_quad * np.abs(tau)))
+    d_lin, d_quad = np.array(p.d_lin), np.array(p.d_quad)
+    return 2.0 * tau / (d_lin + np.sqrt(d_lin**2 + 4.0 * d_quad * np.abs(tau)))
 
 
-def kinetic_energy(p: Rov3Params, nu: np.ndarray) -> float:
+def kinetic_energy(p: RovSpec, nu: np.ndarray) -> float:
     """Kinetic energy ``nu^T M nu / 2`` (J) of the body velocity nu (3,) (Eq. 3.13)."""
     nu = np.asarray(nu, dtype=float)
-    return 0.5 * float(nu @ (p.m * nu))
+    return 0.5 * float(nu @ (np.array(p.m) * nu))
