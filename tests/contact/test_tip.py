@@ -5,7 +5,12 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from uvms.arms import zebra_zero
 from uvms.contact import CompliantTip, Cylinder, Plane, contact
+from uvms.control.params import controller_params
+from uvms.frames import zenom_mounting
+from uvms.scenarios.schema import TIP_STIFFNESS, Scenario
+from uvms.sim.params import Derived
 
 X_E0 = np.array([0.6855, 0.008, 0.03592])  # tool tip at t = 0, Eq. (7.1b)
 
@@ -17,7 +22,16 @@ def _energy(tip, surface, x):
 
 
 def test_default_stiffness_is_the_thesis_value():
-    assert CompliantTip().stiffness == 800.0
+    assert CompliantTip().stiffness == 800.0  # D.3
+
+
+def test_every_default_tip_stiffness_is_the_scenario_s():
+    """K's default is declared once (the schema); the tip, the controllers' record and the
+    derived numbers read it there."""
+    K = Scenario().tip_stiffness
+    assert K == TIP_STIFFNESS == 800.0
+    assert CompliantTip().stiffness == K and Derived().tip_stiffness == K
+    assert controller_params(zebra_zero(), zenom_mounting()).d.tip_stiffness == K
 
 
 @pytest.mark.parametrize("R", Rotation.random(10, rng=11).as_matrix())

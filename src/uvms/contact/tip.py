@@ -22,6 +22,7 @@ from uvms import _validate
 from uvms.contact.surfaces import Cylinder, Plane, Surface
 from uvms.kernels import contact as contact_kernels
 from uvms.kernels.records import floats
+from uvms.scenarios.schema import TIP_STIFFNESS
 
 __all__ = ["CompliantTip", "Contact", "contact"]
 
@@ -30,10 +31,11 @@ __all__ = ["CompliantTip", "Contact", "contact"]
 class CompliantTip:
     """Spring of the compliant tip (appendix D.3).
 
-    stiffness: K > 0 (N/m); the thesis's tip has K = 800 N/m.
+    stiffness: K > 0 (N/m); the default is the scenario's ``tip_stiffness``
+    (:data:`uvms.scenarios.schema.TIP_STIFFNESS`, the thesis's 800 N/m).
     """
 
-    stiffness: float = 800.0
+    stiffness: float = TIP_STIFFNESS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "stiffness", _validate.positive("stiffness", self.stiffness))

@@ -25,6 +25,7 @@ from uvms.frames import Mounting
 from uvms.kernels import records
 from uvms.kernels.inject import FaultTable
 from uvms.scenarios.schema import (
+    TIP_STIFFNESS,
     ArmSpec,
     NomadSpec,
     RovSpec,
@@ -70,7 +71,7 @@ def controller_params(
     *,
     arm_spec: ArmSpec | None = None,
     vehicle_spec: VehicleSpec | None = None,
-    tip_stiffness: float = 800.0,
+    tip_stiffness: float = TIP_STIFFNESS,
     q_star: np.ndarray | None = None,
     tool: ToolSpec | None = None,
 ) -> np.record:
@@ -78,9 +79,10 @@ def controller_params(
     closed form or a six-joint URDF chain (:func:`uvms.sim.params.arm_part`).
 
     arm_spec, vehicle_spec: the controllers' tables (defaults when None). tip_stiffness: K
-    (N/m) of the force feed-forward. q_star: (6,) rad, the vehicle controller's preferred
-    posture (w*, R_be*, x_e_b* of 4.50 and 6.3); None leaves them zero. tool: the tool's
-    mass, centre of mass and volume (:class:`uvms.scenarios.schema.ToolSpec`; None: none).
+    (N/m) of the force feed-forward (default: the scenario's, ``TIP_STIFFNESS``). q_star:
+    (6,) rad, the vehicle controller's preferred posture (w*, R_be*, x_e_b* of 4.50 and 6.3);
+    None leaves them zero. tool: the tool's mass, centre of mass and volume
+    (:class:`uvms.scenarios.schema.ToolSpec`; None: none).
     """
     a = ArmSpec() if arm_spec is None else arm_spec
     v = VehicleSpec() if vehicle_spec is None else vehicle_spec

@@ -44,9 +44,11 @@ __all__ = [
     "StabilitySpec",
     "Scenario",
     "Q_STAR_DEG",
+    "TIP_STIFFNESS",
 ]
 
 Q_STAR_DEG = (0.0, 45.0, -180.0, 180.0, -45.0, 90.0)  # the thesis's preferred posture (6.4)
+TIP_STIFFNESS = 800.0  # K of the compliant tip (N/m), appendix D.3: Scenario.tip_stiffness
 
 
 def _vec(name: str, value: object, n: int) -> tuple[float, ...]:
@@ -789,7 +791,7 @@ class Scenario:
     q0_deg: tuple[float, ...] = Q_STAR_DEG
     vehicle0: tuple[float, float, float] = (0.0, 0.0, 0.0)
     vehicle0_z: float = 0.0
-    tip_stiffness: float = 800.0
+    tip_stiffness: float = TIP_STIFFNESS
     surface: SurfaceSpec = field(default_factory=SurfaceSpec)
     task: TaskSpec = field(default_factory=TaskSpec)
     arm: ArmSpec = field(default_factory=ArmSpec)

@@ -39,6 +39,7 @@ from uvms.kernels.kinematics import ARM_CHAIN, ARM_CLOSED_FORM
 from uvms.kernels.records import floats
 from uvms.scenarios.schema import (
     Q_STAR_DEG,
+    TIP_STIFFNESS,
     PushSpec,
     RovSpec,
     Scenario,
@@ -217,7 +218,7 @@ class Derived:
     n_arm: int = 7
     n_veh: int = 140
     n_ticks: int = 0
-    tip_stiffness: float = 800.0
+    tip_stiffness: float = TIP_STIFFNESS
     q0: tuple[float, ...] = (0.0,) * 6
     eta0: tuple[float, float, float] = _Z3
     surface_point: tuple[float, float, float] = _Z3
