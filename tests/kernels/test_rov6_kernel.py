@@ -9,6 +9,7 @@ import pytest
 from scipy.linalg import expm
 from scipy.optimize import brentq
 
+from oracles import coriolis_from_mass, damping_matrix
 from uvms.kernels import rov6 as k
 from uvms.kernels.jit import jit_disabled
 from uvms.kernels.records import floats
@@ -43,9 +44,9 @@ def test_current_matches_fossen_split_form(source):
         nu_c_dot = np.r_[-np.cross(nu[3:], v_c), 0.0, 0.0, 0.0]
         rhs = (
             tau
-            - rov6.coriolis_from_mass(M_rb, nu) @ nu
-            - rov6.coriolis_from_mass(M_a, nu_r) @ nu_r
-            - rov6.damping_matrix(p, nu_r) @ nu_r
+            - coriolis_from_mass(M_rb, nu) @ nu
+            - coriolis_from_mass(M_a, nu_r) @ nu_r
+            - damping_matrix(p, nu_r) @ nu_r
             - rov6.restoring_forces(p, R)
             + M_a @ nu_c_dot
         )
@@ -60,8 +61,8 @@ def test_no_current_is_3_1_as_printed():
     nu, tau, R = rng.normal(size=6), rng.normal(size=6) * 10, rpy_to_rot([0.2, -0.1, 0.7])
     expected = p.M_inv @ (
         tau
-        - rov6.coriolis_matrix(p, nu) @ nu
-        - rov6.damping_matrix(p, nu) @ nu
+        - coriolis_from_mass(p.M, nu) @ nu
+        - damping_matrix(p, nu) @ nu
         - rov6.restoring_forces(p, R)
     )
     np.testing.assert_allclose(rov6.nu_dot(p, nu, tau, R), expected, rtol=1e-12, atol=1e-12)

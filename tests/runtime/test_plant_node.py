@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from runtime_support import Peer, started_plant, with_
 
+from oracles import rk4_step
 from uvms.runtime.clock import FakeClock
 from uvms.runtime.messages import (
     MAX_DATAGRAM,
@@ -19,7 +20,7 @@ from uvms.runtime.messages import (
     MsgType,
 )
 from uvms.runtime.transport import MemoryBus
-from uvms.vehicles import Rov3Params, rk4_step, rov3
+from uvms.vehicles import Rov3Params, rov3
 
 
 def test_step_commanded_is_plant_step_with_the_nu_it_would_integrate(setup_1s):

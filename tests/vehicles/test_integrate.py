@@ -7,7 +7,8 @@ import pytest
 from nomad_reference import nomad_ode
 from scipy.linalg import expm
 
-from uvms.vehicles import rov3, rov6
+from oracles import damping_matrix, rk4_step
+from uvms.vehicles import rov3
 from uvms.vehicles.integrate import (
     RK4_REAL_AXIS_LIMIT,
     rk4_amplification,
@@ -15,7 +16,6 @@ from uvms.vehicles.integrate import (
     rk4_stable_dt_nomad,
     rk4_stable_dt_rov3,
     rk4_stable_dt_rov6,
-    rk4_step,
 )
 from uvms.vehicles.nomad import NomadParams
 from uvms.vehicles.rov3 import Rov3Params
@@ -125,7 +125,7 @@ def test_rov6_limit_is_the_linearised_boundary():
     h = 1e-7
 
     def damping_accel(nu):
-        return -p.M_inv @ rov6.damping_matrix(p, nu) @ nu
+        return -p.M_inv @ damping_matrix(p, nu) @ nu
 
     J = np.column_stack(
         [
@@ -160,3 +160,14 @@ def test_speed_validation(nu_max):
         rk4_stable_dt_rov3(Rov3Params(), nu_max)
     with pytest.raises(ValueError, match="^nu_max"):
         rk4_stable_dt_rov6(Rov6Params.bluerov2_heavy(), nu_max)
+
+
+def test_the_numpy_oracles_live_in_the_tests_not_the_package():
+    """The laws are the kernels; NumPy copies of them are test oracles (tests/oracles.py)."""
+    import uvms.vehicles as vehicles
+    from uvms.vehicles import integrate, rov6
+
+    for module, name in ((integrate, "rk4_step"), (vehicles, "rk4_step"),
+                         (rov6, "coriolis_from_mass"), (rov6, "coriolis_matrix"),
+                         (rov6, "damping_matrix")):  # fmt: skip
+        assert not hasattr(module, name), f"{module.__name__}.{name}"

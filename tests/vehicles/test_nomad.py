@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from nomad_reference import nomad_ode
 
+from oracles import rk4_step
 from uvms.frames import R_wv
 from uvms.scenarios.schema import NomadSpec
 from uvms.spatial import rot_x
-from uvms.vehicles.integrate import rk4_step
 from uvms.vehicles.nomad import NomadParams, NomadState, nomad_step, rov_emulation_command
 
 RNG_SEED = 2002

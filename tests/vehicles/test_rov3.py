@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.optimize import root
 
+from oracles import rk4_step
 from uvms.scenarios.schema import RovSpec
 from uvms.vehicles import rov3
-from uvms.vehicles.integrate import rk4_step
 from uvms.vehicles.rov3 import Rov3Params
 
 RNG_SEED = 20030601

@@ -9,9 +9,11 @@ import pytest
 from scipy.linalg import expm
 from scipy.optimize import root
 
+from oracles import coriolis_from_mass, damping_matrix, rk4_step
+from uvms.kernels import rov6 as rov6_kernels
+from uvms.kernels.records import floats
 from uvms.spatial import quat_to_rot, rot_to_quat, rot_x, rot_y, rpy_to_rot, skew
 from uvms.vehicles import rov3, rov6
-from uvms.vehicles.integrate import rk4_step
 from uvms.vehicles.rov3 import Rov3Params
 from uvms.vehicles.rov6 import Rov6Params
 
@@ -52,7 +54,7 @@ def test_coriolis_skew_symmetric_and_workless_for_random_spd_mass():
     for _ in range(50):
         M = _random_spd(rng)
         nu = rng.normal(size=6)
-        C = rov6.coriolis_from_mass(M, nu)
+        C = coriolis_from_mass(M, nu)
         np.testing.assert_allclose(C, -C.T, atol=0.0)
         assert abs(nu @ C @ nu) <= 1e-12 * np.max(np.abs(M)) * (nu @ nu)
 
@@ -67,22 +69,29 @@ def test_coriolis_matches_kirchhoff_equations():
         p, h = momentum[:3], momentum[3:]
         v, w = nu[:3], nu[3:]
         expected = np.concatenate((np.cross(w, p), np.cross(v, p) + np.cross(w, h)))
-        np.testing.assert_allclose(rov6.coriolis_from_mass(M, nu) @ nu, expected, atol=1e-12)
+        np.testing.assert_allclose(coriolis_from_mass(M, nu) @ nu, expected, atol=1e-12)
 
 
-def test_coriolis_of_params_uses_total_mass():
+def test_the_kernel_s_coriolis_is_3_4a_of_the_total_mass():
+    """The law is the kernel's product C(nu) nu (uvms.kernels.rov6.coriolis_times), with the
+    vehicle's total inertia M = M_RB + M_A, against the oracle's matrix of (3.4a)."""
     p = Rov6Params.bluerov2_heavy()
-    nu = np.array([0.1, 0.4, -0.1, 0.2, 0.05, -0.3])
-    np.testing.assert_array_equal(rov6.coriolis_matrix(p, nu), rov6.coriolis_from_mass(p.M, nu))
+    rng = np.random.default_rng(RNG_SEED + 5)
+    for _ in range(10):
+        nu = rng.normal(size=6)
+        got = rov6_kernels.coriolis_times(p.record, floats(nu))
+        np.testing.assert_allclose(got, coriolis_from_mass(p.M, nu) @ nu, rtol=1e-13, atol=1e-13)
 
 
-def test_damping_matrix():
+def test_damping_is_3_5_with_the_published_figures():
     p = Rov6Params.bluerov2_heavy(frame="ned")
     nu = np.array([0.5, -0.2, 0.1, 0.0, -1.0, 2.0])
     expected = np.diag(
         [13.7 + 141 * 0.5, 217 * 0.2, 33 + 190 * 0.1, 0.0, 0.8 + 0.47 * 1.0, 1.5 * 2.0]
     )
-    np.testing.assert_allclose(rov6.damping_matrix(p, nu), expected)
+    np.testing.assert_allclose(damping_matrix(p, nu), expected)  # the oracle, by hand
+    got = rov6_kernels.damping_times(p.record, floats(nu))  # the law
+    np.testing.assert_allclose(got, expected @ nu, rtol=1e-13, atol=1e-13)
 
 
 # --- dynamics (3.1) --------------------------------------------------------------------------
@@ -98,8 +107,8 @@ def test_nu_dot_satisfies_3_1():
         a = rov6.nu_dot(p, nu, tau, R)
         residual = (
             p.M @ a
-            + rov6.coriolis_matrix(p, nu) @ nu
-            + rov6.damping_matrix(p, nu) @ nu
+            + coriolis_from_mass(p.M, nu) @ nu
+            + damping_matrix(p, nu) @ nu
             + rov6.restoring_forces(p, R)
             - tau
         )
@@ -241,11 +250,11 @@ def test_bluerov2_heavy_thesis_frame_is_the_same_vehicle():
         nu_v = T @ nu_f
         assert rov6.kinetic_energy(thesis, nu_v) == pytest.approx(rov6.kinetic_energy(ned, nu_f))
         np.testing.assert_allclose(
-            rov6.damping_matrix(thesis, nu_v) @ nu_v, T @ rov6.damping_matrix(ned, nu_f) @ nu_f
+            damping_matrix(thesis, nu_v) @ nu_v, T @ damping_matrix(ned, nu_f) @ nu_f
         )
         np.testing.assert_allclose(
-            rov6.coriolis_matrix(thesis, nu_v) @ nu_v,
-            T @ rov6.coriolis_matrix(ned, nu_f) @ nu_f,
+            coriolis_from_mass(thesis.M, nu_v) @ nu_v,
+            T @ coriolis_from_mass(ned.M, nu_f) @ nu_f,
             atol=1e-12,
         )
 
@@ -299,9 +308,9 @@ def test_steady_velocity_solves_damping_equation_against_root():
     for _ in range(10):
         tau = rng.normal(scale=10.0, size=6)
         nu = rov6.steady_velocity(p, tau)
-        np.testing.assert_allclose(rov6.damping_matrix(p, nu) @ nu, tau, rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(damping_matrix(p, nu) @ nu, tau, rtol=1e-10, atol=1e-10)
         sol = root(
-            lambda x, t=tau: rov6.damping_matrix(p, x) @ x - t, x0=np.sign(tau) * 0.1, tol=1e-13
+            lambda x, t=tau: damping_matrix(p, x) @ x - t, x0=np.sign(tau) * 0.1, tol=1e-13
         )
         assert sol.success
         np.testing.assert_allclose(nu, sol.x, rtol=1e-7, atol=1e-9)

@@ -7,7 +7,9 @@ the same process and run, so that the ratios compare like with like:
   NumPy (:class:`uvms.arms.ZebraZero`), Pinocchio from Python (forwardKinematics +
   computeFrameJacobian of the shipped URDF, no manipulability), the compiled kernel called
   once from Python, and the compiled kernel inside a compiled loop;
-- one RK4 step of the 3-DOF ROV (3.8): NumPy (:func:`uvms.vehicles.rk4_step`) and compiled;
+- one RK4 step of the 3-DOF ROV (3.8), the kernel :func:`uvms.kernels.rov.rk4_nu`: as Python
+  (under :func:`uvms.kernels.jit.jit_disabled`, the Python baseline: the package keeps no
+  NumPy copy of the law) and compiled, inside a compiled loop;
 - the closed loop per plant step (plant, both controllers, log amortised): the Python engine
   on a short run, the compiled engine on the whole 25 s ``line-contact`` run (1 ms steps),
   whole ``simulate()`` call (packing, noise table, result) and tick-loop kernel alone, with
@@ -115,28 +117,26 @@ def _kinematics(quick: bool) -> dict[str, float]:
 
 def _rov(quick: bool) -> dict[str, float]:
     from uvms.bench.kernels import rov_loop
+    from uvms.kernels import rov as rov_kernels
+    from uvms.kernels.jit import jit_disabled
     from uvms.kernels.records import record
     from uvms.scenarios.schema import RovSpec
-    from uvms.vehicles import Rov3Params, rk4_step, rov3
 
-    p = Rov3Params()
-    tau = np.array([20.0, -10.0, 3.0])
-    nu = np.array([0.1, 0.05, 0.02])
+    rov = record(RovSpec())  # table 6.1
+    tau, nu = (20.0, -10.0, 3.0), (0.1, 0.05, 0.02)
     dt = 0.001
     number, repeat = (200, 5) if quick else (2000, 9)
-    rov = record(RovSpec(tuple(p.m), tuple(p.d_lin), tuple(p.d_quad)))
-    nu_t, tau_t = tuple(nu), tuple(tau)
     n = 100_000
-    rov_loop(rov, nu_t, tau_t, dt, 10)
-    got = np.array(rov_loop(rov, nu_t, tau_t, dt, 1))
-    want = rk4_step(lambda x: rov3.nu_dot(p, x, tau), nu, dt)
+    rov_loop(rov, nu, tau, dt, 10)
+    got = rov_loop(rov, nu, tau, dt, 1)
+    with jit_disabled():  # rov_kernels.rk4_nu (and the nu_dot it calls) as Python
+        want = rov_kernels.rk4_nu(rov, nu, tau, dt)
+        python_s = _per_call(lambda: rov_kernels.rk4_nu(rov, nu, tau, dt), number, repeat)
     if not np.allclose(got, want, rtol=0, atol=1e-15):
-        raise RuntimeError("the compiled RK4 step differs from vehicles.rk4_step")
+        raise RuntimeError("the compiled RK4 step differs from the same kernel run as Python")
     return {
-        "rov_numpy_s": _per_call(
-            lambda: rk4_step(lambda x: rov3.nu_dot(p, x, tau), nu, dt), number, repeat
-        ),  # fmt: skip
-        "rov_compiled_loop_s": _per_call(lambda: rov_loop(rov, nu_t, tau_t, dt, n), 1, repeat) / n,
+        "rov_python_s": python_s,
+        "rov_compiled_loop_s": _per_call(lambda: rov_loop(rov, nu, tau, dt, n), 1, repeat) / n,
     }
 
 
@@ -246,7 +246,7 @@ def run_benchmarks(quick: bool = False, fresh: bool = True, sweep: bool = True) 
         "kin_numpy_over_compiled_loop": res["kin_numpy_s"] / res["kin_compiled_loop_s"],
         "kin_pinocchio_over_compiled_loop": pin_s / res["kin_compiled_loop_s"],
         "kin_numpy_over_pinocchio": res["kin_numpy_s"] / pin_s,
-        "rov_numpy_over_compiled": res["rov_numpy_s"] / res["rov_compiled_loop_s"],
+        "rov_python_over_compiled": res["rov_python_s"] / res["rov_compiled_loop_s"],
         "step_python_over_compiled": res["step_python_s"] / step_c,
         "step_compiled_over_pinocchio_call": step_c / pin_s,
     }
@@ -295,7 +295,7 @@ def format_table(r: dict[str, Any]) -> str:
         ("kinematics: Pinocchio from Python", pin_s, None),
         ("kinematics: compiled, one call from Python", r["kin_compiled_call_s"], None),
         ("kinematics: compiled, inside a compiled loop", r["kin_compiled_loop_s"], None),
-        ("ROV RK4 step: NumPy", r["rov_numpy_s"], None),
+        ("ROV RK4 step: the kernel as Python (JIT off)", r["rov_python_s"], None),
         ("ROV RK4 step: compiled loop", r["rov_compiled_loop_s"], None),
         (f"plant step, Python engine ({r['python_short_duration_s']:g} s run)", py_s, py_s),
         ("plant step, compiled engine (25 s line-contact)", r["step_compiled_s"], py_s),

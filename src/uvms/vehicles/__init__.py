@@ -1,7 +1,7 @@
 """Vehicle models: the reduced 3-DOF ROV (3.11-3.14), the full 6-DOF ROV (3.1), the Nomad (3.3.3).
 
-The two ROV modules share function names (``nu_dot``, ``coriolis_matrix``, ...); import them as
-modules (``from uvms.vehicles import rov3, rov6``). The parameter and state classes and the
+The two ROV modules share function names (``nu_dot``, ``steady_velocity``, ...); import them
+as modules (``from uvms.vehicles import rov3, rov6``). The parameter and state classes and the
 Nomad and integrator functions are exported here directly.
 """
 
@@ -13,7 +13,6 @@ from uvms.vehicles.integrate import (
     rk4_stable_dt_nomad,
     rk4_stable_dt_rov3,
     rk4_stable_dt_rov6,
-    rk4_step,
 )
 from uvms.vehicles.nomad import NomadParams, NomadState, nomad_step, rov_emulation_command
 from uvms.vehicles.rov3 import Rov3Params
@@ -37,5 +36,4 @@ __all__ = [
     "rk4_stable_dt_nomad",
     "rk4_stable_dt_rov3",
     "rk4_stable_dt_rov6",
-    "rk4_step",
 ]

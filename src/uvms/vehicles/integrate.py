@@ -5,12 +5,11 @@ per step, ``z = lambda dt``; it is stable while ``|R(z)| <= 1``. On the negative
 holds for ``|z| <= 2.7853`` (the real root of ``R(z) = 1``), on the imaginary axis for
 ``|z| <= sqrt(8)``. The vehicle models are stiffest in their damping: linearising
 ``D(nu) nu`` gives ``d_lin + 2 d_quad |nu|`` per axis, so the limits below grow with speed.
+The RK4 steps themselves are the kernels' (:func:`uvms.kernels.rov.rk4_nu`,
+:func:`uvms.kernels.rov6.rk4_nu6`).
 """
 
 from __future__ import annotations
-
-from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
@@ -21,7 +20,6 @@ from uvms.vehicles.rov6 import Rov6Params
 
 __all__ = [
     "RK4_REAL_AXIS_LIMIT",
-    "rk4_step",
     "rk4_amplification",
     "rk4_stable_dt",
     "rk4_stable_dt_rov3",
@@ -31,19 +29,6 @@ __all__ = [
 
 #: Largest |lambda dt| for which RK4 is stable on the negative real axis (root of R(z) = 1).
 RK4_REAL_AXIS_LIMIT = 2.785293563405282
-
-
-def rk4_step(f: Callable[..., np.ndarray], x: np.ndarray, dt: float, *args: Any) -> np.ndarray:
-    """One classical RK4 step of ``x_dot = f(x, *args)`` over dt (s), args held constant.
-
-    x: (n,) state (not modified). Returns the new (n,) state. Global error O(dt^4).
-    """
-    x = np.asarray(x, dtype=float)
-    k1 = np.asarray(f(x, *args), dtype=float)
-    k2 = np.asarray(f(x + 0.5 * dt * k1, *args), dtype=float)
-    k3 = np.asarray(f(x + 0.5 * dt * k2, *args), dtype=float)
-    k4 = np.asarray(f(x + dt * k3, *args), dtype=float)
-    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
 
 def rk4_amplification(z: complex | np.ndarray) -> complex | np.ndarray:

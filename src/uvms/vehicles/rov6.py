@@ -3,8 +3,10 @@
     M nu_dot + C(nu) nu + D(nu) nu + g(R_wv) = tau + tau_E        (3.1), (3.8)
 
 The law is the kernel :mod:`uvms.kernels.rov6` (:func:`nu_dot` and :func:`restoring_forces`
-call it; with an ocean current it acts on the relative velocity). The matrices C(nu) and
-D(nu) are given here for analysis; the closed loop uses the kernel's products.
+call it; with an ocean current it acts on the relative velocity). C(nu) and D(nu) are not
+restated here: the law is the kernel's products C(nu) nu and D(nu) nu
+(:func:`uvms.kernels.rov6.coriolis_times`, :func:`uvms.kernels.rov6.damping_times`); the
+tests hold them against NumPy oracles of (3.4a) and (3.5) (``tests/oracles.py``).
 
 Frames and vectors:
 
@@ -45,9 +47,6 @@ __all__ = [
     "Rov6Params",
     "rigid_body_mass_matrix",
     "mass_matrix",
-    "coriolis_from_mass",
-    "coriolis_matrix",
-    "damping_matrix",
     "restoring_forces",
     "nu_dot",
     "steady_velocity",
@@ -284,37 +283,6 @@ class Rov6Params:
 def mass_matrix(p: Rov6Params) -> np.ndarray:
     """Inertia ``M = M_RB + M_A`` (6, 6), symmetric positive definite (Eq. 3.3). A copy."""
     return np.array(p.M)
-
-
-def coriolis_from_mass(M: np.ndarray, nu: np.ndarray) -> np.ndarray:
-    """Coriolis-centripetal matrix of any symmetric inertia M, Eq. (3.4a).
-
-    ``C(nu) = [[0, -S(M11 v1 + M12 v2)], [-S(M11 v1 + M12 v2), -S(M21 v1 + M22 v2)]]`` with
-    ``nu = (v1; v2)`` (linear m/s; angular rad/s, frame v) and M split into 3x3 blocks. Skew-
-    symmetric (3.4b), so ``nu^T C(nu) nu = 0``. M: (6, 6); nu: (6,). Returns (6, 6).
-    """
-    M = np.asarray(M, dtype=float)
-    nu = np.asarray(nu, dtype=float)
-    a = M[:3, :3] @ nu[:3] + M[:3, 3:] @ nu[3:]
-    b = M[3:, :3] @ nu[:3] + M[3:, 3:] @ nu[3:]
-    C = np.zeros((6, 6))
-    C[:3, 3:] = -skew(a)
-    C[3:, :3] = -skew(a)
-    C[3:, 3:] = -skew(b)
-    return C
-
-
-def coriolis_matrix(p: Rov6Params, nu: np.ndarray) -> np.ndarray:
-    """``C(nu)`` of the vehicle's inertia M by Eq. (3.4a). nu: (6,) frame v. Returns (6, 6)."""
-    return coriolis_from_mass(p.M, nu)
-
-
-def damping_matrix(p: Rov6Params, nu: np.ndarray) -> np.ndarray:
-    """Damping ``D(nu) = D_lin + diag(d_quad |nu|)`` (Eq. 3.5; 3.14 in 6-DOF). Returns (6, 6).
-
-    nu: (6,) body velocity in frame v (m/s, rad/s).
-    """
-    return p.D_lin + np.diag(p.d_quad * np.abs(np.asarray(nu, dtype=float)))
 
 
 def restoring_forces(p: Rov6Params, R_wv: np.ndarray) -> np.ndarray:
