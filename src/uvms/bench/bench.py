@@ -313,7 +313,7 @@ def format_table(r: dict[str, Any]) -> str:
         f"25 s line-contact on the compiled engine: {r['run_compiled_25s_s'] * 1e3:.1f} ms "
         f"= {r['realtime_factor']:.0f}x faster than real time"
     )
-    lines.append(f"ROV step NumPy / compiled: {r['ratios']['rov_numpy_over_compiled']:.0f}x")
+    lines.append(f"ROV step as Python / compiled: {r['ratios']['rov_python_over_compiled']:.0f}x")
     lines.append(
         "plant step (compiled, 25 s line-contact) / one Pinocchio FK+Jacobian call: "
         f"{r['ratios']['step_compiled_over_pinocchio_call']:.3f}"
