@@ -217,3 +217,7 @@ def test_the_parameters_are_the_scenario_s_rov_table():
     np.testing.assert_allclose(rov3.nu_dot(RovSpec(), np.zeros(3), tau), tau / (215, 265, 80))
     with pytest.raises(TypeError, match="^p: expected a RovSpec"):
         rov3.nu_dot({"m": (1.0, 2.0, 4.0)}, np.zeros(3), tau)  # type: ignore[arg-type]
+    for other in (RovSpec(model="bluerov2_heavy", actuation="wrench"),
+                  RovSpec(current_w=(0.2, 0.0, 0.0))):  # fmt: skip
+        with pytest.raises(ValueError, match='^p: the reduced model .* model = "reduced"'):
+            rov3.nu_dot(other, np.zeros(3), tau)
