@@ -1,13 +1,13 @@
 """Contact and sensing: surfaces, the compliant tip, the wrist force/torque sensor, pushes
 and the reaction wrench on the vehicle (thesis section 5, 6.2, appendix D.3, Eq. 4.51)."""
 
-from uvms.contact.pushes import Push, push_force
+from uvms.contact.pushes import push_force, push_profile
 from uvms.contact.reaction import planar_wrench, wrench_on_vehicle
 from uvms.contact.sensor import (
     ForceReading,
-    ForceSensorParams,
     ForceSensorState,
     contact_wrench_in_wrist,
+    filter_factor,
     sensor_init,
     sensor_step,
 )
@@ -22,12 +22,12 @@ __all__ = [
     "Contact",
     "contact",
     "contact_wrench_in_wrist",
-    "ForceSensorParams",
+    "filter_factor",
     "ForceSensorState",
     "ForceReading",
     "sensor_init",
     "sensor_step",
-    "Push",
+    "push_profile",
     "push_force",
     "wrench_on_vehicle",
     "planar_wrench",

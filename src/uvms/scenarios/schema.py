@@ -6,6 +6,14 @@ edge in degrees with a ``_deg`` suffix, times with ``_s``. Every default is the 
 (tables 7.1-7.3, 6.1, appendix D) or, where the thesis gives none, a stated assumption.
 Constructors validate and raise ``ValueError`` naming the field; :mod:`uvms.scenarios.load`
 prefixes the dotted path of the table.
+
+These dataclasses are also the parameters of the NumPy-side functions (the Nomad, the reduced
+ROV, the sensor, the pushes: :mod:`uvms.vehicles`, :mod:`uvms.contact`): one declaration.
+
+"None" (no limit, not checked) is written 0, in the file and in these dataclasses alike
+(``sensor.saturation``, ``vehicle.tau_max``, ``arm.qdd_max_deg_s2``, ...). The one kernel
+argument that takes +inf for none, the sensor's saturation, gets it from
+:attr:`SensorSpec.limit`, the only place the 0 becomes inf.
 """
 
 from __future__ import annotations
@@ -36,9 +44,11 @@ __all__ = [
     "StabilitySpec",
     "Scenario",
     "Q_STAR_DEG",
+    "TIP_STIFFNESS",
 ]
 
 Q_STAR_DEG = (0.0, 45.0, -180.0, 180.0, -45.0, 90.0)  # the thesis's preferred posture (6.4)
+TIP_STIFFNESS = 800.0  # K of the compliant tip (N/m), appendix D.3: Scenario.tip_stiffness
 
 
 def _vec(name: str, value: object, n: int) -> tuple[float, ...]:
@@ -505,6 +515,10 @@ class RovSpec:
     curve and lag; the BlueROV2 Heavy only).
     current_w: the ocean current in w (m/s), constant and irrotational (3.1 on the relative
     velocity); in the plane (z = 0) for the reduced model.
+    The reduced model's ``m`` (m1, m2, m6: kg, kg, kg m^2), ``d_lin`` (N s/m, N s/m,
+    N m s/rad) and ``d_quad`` (N s^2/m^2, N s^2/m^2, N m s^2/rad^2), table 6.1's 185 kg ROV of
+    Fjellstad & Fossen (1994), are also the parameters of :mod:`uvms.vehicles.rov3` (its
+    ``Rov3Params`` is this class, with model = "reduced").
     """
 
     m: tuple[float, float, float] = (215.0, 265.0, 80.0)
@@ -545,7 +559,17 @@ class RovSpec:
 
 @dataclass(frozen=True)
 class NomadSpec:
-    """The Nomad's velocity loop (fig. 3.4); see :class:`uvms.vehicles.NomadParams`."""
+    """The Nomad XR4000's velocity loop (fig. 3.4); also the parameters of
+    :mod:`uvms.vehicles.nomad` (its ``NomadParams`` is this class).
+
+    tau_s: time constant of the first-order lag (s). The thesis gives no number (fig. 3.4 only
+    calls the response fast); 0.08 s is an assumption in the 0.05-0.1 s range of the spec.
+    v_max: translational speed limit (m/s); a_max: translational acceleration limit (m/s^2);
+    omega_max: yaw-rate limit (rad/s); alpha_max: yaw acceleration limit (rad/s^2); each > 0.
+    The defaults (1 m/s, 2 m/s^2, 3 rad/s, 6 rad/s^2) are assumptions of the order of an
+    indoor holonomic base of the XR4000's size and class, not manufacturer data; the thesis's
+    experiments stay well below them (vehicle speeds of tenths of m/s).
+    """
 
     tau_s: float = 0.08
     v_max: float = 1.0
@@ -575,10 +599,17 @@ class ThrusterSpec:
 
 @dataclass(frozen=True)
 class SensorSpec:
-    """The wrist force/torque sensor (6.2); see :class:`uvms.contact.ForceSensorParams`.
+    """The wrist force/torque sensor (6.2): the run's, and the parameters of
+    :func:`uvms.contact.sensor_step`. Wrench order [f; m] in the wrist frame p (N, N m).
 
-    Order [f; m] in the wrist frame (N, N m). The thesis gives no noise figures: the defaults
-    of the built-in scenarios are stated there. saturation: 0 means no limit on that axis.
+    bias: (6,) constant offset added to the true wrench (N, N m). noise_std: (6,) standard
+    deviation of the Gaussian white noise added per sample, each >= 0. time_constant_s:
+    T >= 0 of the first-order low-pass (s); 0 switches the filter off. saturation: (6,)
+    symmetric limits (N, N m), each >= 0; 0 means no limit on that axis (:attr:`limit`: the
+    kernels' form, +inf there). sample_rate_hz: > 0, the rate of new samples (Hz); the JR3
+    samples up to 8 kHz. seed: integer >= 0 for the noise generator (numpy PCG64). The thesis
+    gives no noise or filter figures: the defaults are an ideal sensor, and the built-in
+    scenarios state theirs.
     """
 
     bias: tuple[float, ...] = (0.0,) * 6
@@ -603,10 +634,23 @@ class SensorSpec:
         if self.seed >= 2**63:
             raise ValueError(f"seed: must be < 2**63, got {self.seed!r}")
 
+    @property
+    def limit(self) -> tuple[float, ...]:
+        """(6,) the saturation as the kernels take it (N, N m): ``saturation`` with +inf where
+        it is 0 (no limit). The one place where the file's 0 becomes inf."""
+        return tuple(math.inf if v == 0.0 else v for v in self.saturation)
+
 
 @dataclass(frozen=True)
 class PushSpec:
-    """An external push on the tool (a person with a board, chapter 8), force in w (N)."""
+    """An external push on the tool (a person with a board, chapter 8), in the world frame w;
+    also the parameters of :func:`uvms.contact.push_force`.
+
+    t_start_s: start time (s), >= 0. duration_s: > 0, total length of the push, ramps
+    included (s). force_n: (3,) force on the tool on the flat top, in w (N). rise_s: length of
+    each raised-cosine ramp, ``0 <= 2 rise_s <= duration_s`` (s); 0 gives a rectangular push
+    on ``[t_start_s, t_start_s + duration_s)``. The thesis gives no profile (8.1.1, 8.1.2).
+    """
 
     t_start_s: float = 5.0
     duration_s: float = 10.0
@@ -748,7 +792,7 @@ class Scenario:
     q0_deg: tuple[float, ...] = Q_STAR_DEG
     vehicle0: tuple[float, float, float] = (0.0, 0.0, 0.0)
     vehicle0_z: float = 0.0
-    tip_stiffness: float = 800.0
+    tip_stiffness: float = TIP_STIFFNESS
     surface: SurfaceSpec = field(default_factory=SurfaceSpec)
     task: TaskSpec = field(default_factory=TaskSpec)
     arm: ArmSpec = field(default_factory=ArmSpec)
