@@ -7,7 +7,8 @@ the same process and run, so that the ratios compare like with like:
   NumPy (:class:`uvms.arms.ZebraZero`), Pinocchio from Python (forwardKinematics +
   computeFrameJacobian of the shipped URDF, no manipulability), the compiled kernel called
   once from Python, and the compiled kernel inside a compiled loop;
-- one RK4 step of the 3-DOF ROV (3.8), the kernel :func:`uvms.kernels.rov.rk4_nu`: as Python
+- one RK4 step of the vehicle (3.1) on the thesis's reduced model, the kernel
+  :func:`uvms.kernels.rov6.rk4_nu6`: as Python
   (under :func:`uvms.kernels.jit.jit_disabled`, the Python baseline: the package keeps no
   NumPy copy of the law) and compiled, inside a compiled loop;
 - the closed loop per plant step (plant, both controllers, log amortised): the Python engine
@@ -117,21 +118,23 @@ def _kinematics(quick: bool) -> dict[str, float]:
 
 def _rov(quick: bool) -> dict[str, float]:
     from uvms.bench.kernels import rov_loop
-    from uvms.kernels import rov as rov_kernels
+    from uvms.kernels import rov6
     from uvms.kernels.jit import jit_disabled
-    from uvms.kernels.records import record
     from uvms.scenarios.schema import RovSpec
+    from uvms.vehicles.model import vehicle_model
 
-    rov = record(RovSpec())  # table 6.1
-    tau, nu = (20.0, -10.0, 3.0), (0.1, 0.05, 0.02)
+    rov = vehicle_model(RovSpec()).record  # table 6.1, (3.1) restricted to the plane
+    tau, nu = (20.0, -10.0, 0.0, 0.0, 0.0, 3.0), (0.1, 0.05, 0.0, 0.0, 0.0, 0.02)
+    level, still = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 0.0)
     dt = 0.001
     number, repeat = (200, 5) if quick else (2000, 9)
     n = 100_000
     rov_loop(rov, nu, tau, dt, 10)
     got = rov_loop(rov, nu, tau, dt, 1)
-    with jit_disabled():  # rov_kernels.rk4_nu (and the nu_dot it calls) as Python
-        want = rov_kernels.rk4_nu(rov, nu, tau, dt)
-        python_s = _per_call(lambda: rov_kernels.rk4_nu(rov, nu, tau, dt), number, repeat)
+    with jit_disabled():  # rov6.rk4_nu6 (and what it calls) as Python
+        want = rov6.rk4_nu6(rov, nu, tau, level, still, dt)
+        python_s = _per_call(lambda: rov6.rk4_nu6(rov, nu, tau, level, still, dt), number,
+                             repeat)  # fmt: skip
     if not np.allclose(got, want, rtol=0, atol=1e-15):
         raise RuntimeError("the compiled RK4 step differs from the same kernel run as Python")
     return {

@@ -4,14 +4,15 @@
 the tool pose ``T_be``, the 6x6 geometric tool Jacobian in b (Eq. 2.15-2.18) and the
 manipulability ``|det J_p|`` (6.3), from the closed form of appendix D
 (:mod:`uvms.kernels.zebra`), writing into caller-owned arrays (no allocation). ``rov_loop``
-repeats the ROV's RK4 step :func:`uvms.kernels.rov.rk4_nu` (3.8) in a compiled loop.
+repeats the vehicle's RK4 step :func:`uvms.kernels.rov6.rk4_nu6` (3.1; the thesis's reduced
+model restricted to the plane) in a compiled loop.
 """
 
 from __future__ import annotations
 
 from uvms.kernels.jit import kernel
 from uvms.kernels.linalg import det3, mm, mv, skew
-from uvms.kernels.rov import rk4_nu
+from uvms.kernels.rov6 import rk4_nu6
 from uvms.kernels.zebra import fk_wrist, jacobian_wrist
 
 __all__ = ["kin_tool", "kin_loop", "rov_loop"]
@@ -55,11 +56,11 @@ def kin_loop(qs, L1, L2, L3, T, J):
 
 @kernel
 def rov_loop(rov, nu0, tau, dt, n):
-    """n RK4 steps (3.8) from nu0 under tau (3-tuples, v frame) over dt (s); returns nu.
-
-    rov: the record of :class:`uvms.scenarios.schema.RovSpec` (``uvms.kernels.records``).
-    """
+    """n RK4 steps of the vehicle (3.1) from nu0 under tau (6-tuples, v frame) over dt (s),
+    level, no current; returns nu. rov: the record of the model
+    (:func:`uvms.vehicles.model.vehicle_model`)."""
     nu = nu0
     for _ in range(n):
-        nu = rk4_nu(rov, nu, tau, dt)
+        nu = rk4_nu6(rov, nu, tau, (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+                     (0.0, 0.0, 0.0), dt)  # fmt: skip
     return nu

@@ -11,7 +11,8 @@ What is modelled, and how (every number in SI units, frames as in ``docs/archite
   rigid-body inertia: the vehicle body carries ``m_rb`` minus the arm's links, the arm its
   own links, so the system's rigid mass is ``m_rb`` (:func:`rigid_split`). The added mass,
   the Coriolis of the added mass and the damping of (3.12)-(3.14) are not MuJoCo's: the
-  plant applies them each step through ``qfrc_applied`` from :func:`uvms.kernels.rov.nu_dot`
+  plant applies them each step through ``qfrc_applied`` from
+  :func:`uvms.kernels.rov6.coriolis_times` and :func:`~uvms.kernels.rov6.damping_times`
   (:mod:`uvms.mujoco.plant`). MuJoCo's fluid model is off (``density = viscosity = 0``): it
   has no added-mass inertia, and its drag is not (3.14).
 - **Weight and buoyancy**: gravity acts on every body. The arm's links are neutrally

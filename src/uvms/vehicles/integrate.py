@@ -5,8 +5,8 @@ per step, ``z = lambda dt``; it is stable while ``|R(z)| <= 1``. On the negative
 holds for ``|z| <= 2.7853`` (the real root of ``R(z) = 1``), on the imaginary axis for
 ``|z| <= sqrt(8)``. The vehicle models are stiffest in their damping: linearising
 ``D(nu) nu`` gives ``d_lin + 2 d_quad |nu|`` per axis, so the limits below grow with speed.
-The RK4 steps themselves are the kernels' (:func:`uvms.kernels.rov.rk4_nu`,
-:func:`uvms.kernels.rov6.rk4_nu6`).
+The RK4 step itself is the kernel's (:func:`uvms.kernels.rov6.rk4_nu6`, for every vehicle
+model: the reduced one is (3.1) restricted to the plane).
 """
 
 from __future__ import annotations

@@ -10,8 +10,9 @@ with ``M = diag(m1, m2, m6)`` (3.13), ``C(nu)`` of (3.12) and ``D(nu) = diag(d_l
 (3.14). Every function here takes the total generalised force ``tau`` (N, N, N m, in frame v):
 the caller adds the contact term ``tau_E`` of (3.8) into it.
 
-The model itself is written once, in the kernel :func:`uvms.kernels.rov.nu_dot` (and its RK4
-step :func:`uvms.kernels.rov.rk4_nu`); :func:`nu_dot` here is its wrapper for NumPy callers.
+The model itself is written once, the 6-DOF (3.1) of :mod:`uvms.kernels.rov6`, which the
+reduced model is restricted to the plane (:func:`uvms.vehicles.model.vehicle_model`);
+:func:`nu_dot` here is its wrapper for NumPy callers.
 :func:`steady_velocity` and :func:`kinetic_energy` are analyses of the model (its equilibrium
 and its energy), not the model. Its parameters are declared once, as the scenario's ``[rov]``
 table (:class:`uvms.scenarios.schema.RovSpec`; :data:`Rov3Params` is that class).
@@ -23,9 +24,9 @@ import functools
 
 import numpy as np
 
-from uvms.kernels import records
-from uvms.kernels import rov as rov_kernels
+from uvms.kernels import rov6 as rov6_kernels
 from uvms.scenarios.schema import RovSpec
+from uvms.vehicles.model import vehicle_model
 
 __all__ = ["Rov3Params", "nu_dot", "steady_velocity", "kinetic_energy"]
 
@@ -35,7 +36,13 @@ Rov3Params = RovSpec
 itself (m, d_lin, d_quad, each (3,); defaults table 6.1, validation there), with
 ``model = "reduced"`` and no current (this module's model has neither)."""
 
-_records = functools.lru_cache(maxsize=64)(records.record)  # per value of a frozen spec
+_LEVEL = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)  # R_wv: no restoring, no current here
+
+
+@functools.lru_cache(maxsize=64)
+def _records(p: RovSpec) -> np.record:
+    """The kernels' record of the model (3.1) restricted to the plane, once per value."""
+    return vehicle_model(p).record
 
 
 def _record(p: RovSpec) -> np.record:
@@ -52,7 +59,7 @@ def _record(p: RovSpec) -> np.record:
 
 def nu_dot(p: RovSpec, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Body acceleration from ``M nu_dot + C(nu) nu + D(nu) nu = tau``, Eq. (3.8) with g = 0,
-    by the kernel :func:`uvms.kernels.rov.nu_dot`.
+    by the kernel :func:`uvms.kernels.rov6.nu_dot6` on the model restricted to the plane.
 
     nu: (3,) body velocity ``(u, v, r)`` in frame v (m/s, m/s, rad/s).
     tau: (3,) total force and torque in frame v (N, N, N m): control ``tau`` plus the contact
@@ -61,7 +68,9 @@ def nu_dot(p: RovSpec, nu: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """
     u, v, r = (float(x) for x in np.asarray(nu, dtype=float).reshape(3))
     t0, t1, t2 = (float(x) for x in np.asarray(tau, dtype=float).reshape(3))
-    return np.array(rov_kernels.nu_dot(_record(p), (u, v, r), (t0, t1, t2)))
+    a = rov6_kernels.nu_dot6(_record(p), (u, v, 0.0, 0.0, 0.0, r), (t0, t1, 0.0, 0.0, 0.0, t2),
+                             _LEVEL, (0.0, 0.0, 0.0))  # fmt: skip
+    return np.array([a[0], a[1], a[5]])
 
 
 def steady_velocity(p: RovSpec, tau: np.ndarray) -> np.ndarray:
