@@ -12,8 +12,8 @@ Both run the kernels the simulator runs, on the same parameter record, through t
 entry points of :mod:`uvms.control.ticks`: :func:`uvms.kernels.vehicle.vehicle_step` (state
 held by the node) and the emulation, which integrates ``M nu_dot + C nu + D nu = tau + tau_E``
 (3.8) with RK4 at the plant tick (:func:`uvms.kernels.rov6.rk4_nu6`, the model restricted to
-the plane), one arm period ahead of each state received: tau held from the last controller update, tau_E the measured wrench of
-that state carried to the vehicle (4.51). It sends the mean nu over that period (the
+the plane), one arm period ahead of each state received: tau held from the last controller
+update, tau_E the measured wrench of that state carried to the vehicle (4.51). It sends the mean nu over that period (the
 zero-order hold that moves the Nomad as far as the per-tick nu would), stamped with the
 state's tick.
 
