@@ -13,9 +13,9 @@ entry points of :mod:`uvms.control.ticks`: :func:`uvms.kernels.vehicle.vehicle_s
 held by the node) and the emulation, which integrates ``M nu_dot + C nu + D nu = tau + tau_E``
 (3.8) with RK4 at the plant tick (:func:`uvms.kernels.rov6.rk4_nu6`, the model restricted to
 the plane), one arm period ahead of each state received: tau held from the last controller
-update, tau_E the measured wrench of that state carried to the vehicle (4.51). It sends the mean nu over that period (the
-zero-order hold that moves the Nomad as far as the per-tick nu would), stamped with the
-state's tick.
+update, tau_E the measured wrench of that state carried to the vehicle (4.51). It sends the
+mean nu over that period (the zero-order hold that moves the Nomad as far as the per-tick nu
+would), stamped with the state's tick.
 
 Under the contact coordination (``arm.coordination = "contact"``, docs/contact.md) the
 controller's reference is, as in :func:`uvms.kernels.loop.controller_tick`, (4.48) from the
