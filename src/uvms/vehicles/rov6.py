@@ -34,6 +34,7 @@ from uvms import _validate
 from uvms.kernels import records
 from uvms.kernels import rov6 as rov6_kernels
 from uvms.kernels.records import floats
+from uvms.scenarios.schema import RovSpec
 from uvms.spatial import (
     quat_rate_jacobian,
     quat_to_rot,
@@ -41,7 +42,6 @@ from uvms.spatial import (
     rpy_to_rot,
     skew,
 )
-from uvms.vehicles.rov3 import Rov3Params
 
 __all__ = [
     "Rov6Params",
@@ -159,7 +159,7 @@ class Rov6Params:
     @classmethod
     def from_planar(
         cls,
-        planar: Rov3Params,
+        planar: RovSpec,
         *,
         heave: tuple[float, float, float] = (265.0, 100.0, 200.0),
         roll: tuple[float, float, float] = (80.0, 50.0, 100.0),
