@@ -275,5 +275,5 @@ def test_rotation_kernels_are_the_ground_floor():
     assert set(graph["uvms.kernels.rotation"]) <= {"uvms.kernels.jit", "uvms.kernels.linalg"}
     assert set(graph["uvms.kernels.linalg"]) <= {"uvms.kernels.jit"}
     arm_modules = {"uvms.kernels.zebra", "uvms.kernels.chain"}
-    for name in ("rov", "rov6", "nomad", "vehicle", "plant", "orientation", "tasks"):
+    for name in ("rov6", "nomad", "vehicle", "plant", "orientation", "tasks"):
         assert not arm_modules & set(graph[f"uvms.kernels.{name}"]), name

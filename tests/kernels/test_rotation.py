@@ -258,6 +258,7 @@ def test_every_rotation_kernel_runs_as_python_with_the_same_results():
     k = (0.6, 0.0, 0.8)
     calls = [
         ("R_wv", (0.7,)),
+        ("heading", (_t(R),)),
         ("axis_rotation", (k, math.cos(0.4), math.sin(0.4))),
         ("rpy_to_rot", ((0.1, -0.2, 0.3),)),
         ("rot_to_rpy", (_t(R), 0)),
@@ -282,3 +283,20 @@ def test_every_rotation_kernel_runs_as_python_with_the_same_results():
             np.testing.assert_allclose(_flat(fn(*a)), want, rtol=1e-12, atol=1e-15, err_msg=name)
     assert isinstance(rot.rot_to_quat, CPUDispatcher)
     assert set(rot.__all__) == {name for name, _ in calls}
+
+
+def test_heading_is_the_inverse_of_d1_and_the_yaw_of_b3_plus_a_right_angle():
+    """heading(R_wv(phi)) = phi (mod 2 pi); with roll and pitch, R = R_wv(phi) Ry Rx (the
+    6-DOF vehicle's pose) gives phi back: scipy's yaw of (B.1) plus pi/2."""
+    rng = np.random.default_rng(8)
+    for phi in rng.uniform(-3.0 * math.pi, 3.0 * math.pi, 20):
+        got = rot.heading(rot.R_wv(phi))
+        assert math.isclose(math.remainder(got - phi, 2.0 * math.pi), 0.0, abs_tol=1e-12)
+    for _ in range(20):
+        phi, roll, pitch = rng.uniform(-math.pi, math.pi), *rng.uniform(-1.2, 1.2, 2)
+        R = np.reshape(rot.R_wv(phi), (3, 3)) @ rot_rpy((0.0, roll, 0.0)) @ rot_rpy((pitch, 0, 0))
+        got = rot.heading(_t(R))
+        yaw = Rotation.from_matrix(R).as_euler("ZYX")[0]
+        assert math.isclose(math.remainder(got - (yaw + math.pi / 2), 2.0 * math.pi), 0.0,
+                            abs_tol=1e-12)  # fmt: skip
+        assert math.isclose(math.remainder(got - phi, 2.0 * math.pi), 0.0, abs_tol=1e-12)

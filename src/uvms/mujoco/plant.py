@@ -326,12 +326,13 @@ class MujocoPlant:
         mj.mj_forward(m, dd)
 
     def step(self, u: np.ndarray, tau: np.ndarray, pushes: np.ndarray, t_next: float) -> None:
-        """One step of dt under the held u (n,) rad/s and the vehicle's control tau (6,)
-        [X, Y, Z; K, M, N] (v; the planar model takes X, Y and N), the pushes at t_next on
-        the tip; the measurement is then in ``self.meas``."""
+        """One step of dt under the held u (n,) rad/s and the vehicle's control tau, (6,)
+        [X, Y, Z; K, M, N] or the planar (3,) (X, Y, N) (v; the planar model takes X, Y and
+        N), the pushes at t_next on the tip; the measurement is then in ``self.meas``."""
         mj, m, dd = self._mj, self.model, self.data
         dd.ctrl[: self.n] = u
-        tau_p = np.array([tau[0], tau[1], tau[5]])  # the planar vehicle's X, Y, N
+        tau = np.asarray(tau, dtype=float)
+        tau_p = tau if tau.shape == (3,) else tau[[0, 1, 5]]  # the planar vehicle's X, Y, N
         vehicle_forces(self.rov, dd.qpos[self._qv], dd.qvel[self._dv], self._nu_prev, tau_p,
                        self.dt, self._qfrc, self._nu)  # fmt: skip
         self._nu_prev[:] = self._nu
