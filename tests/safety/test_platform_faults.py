@@ -53,7 +53,7 @@ def test_an_injected_sensor_fault_holds_then_stops(name, fault, code, periods):
     assert r.fault is code and not r.complete
     assert r.t[-1] == pytest.approx(t_hold + s.arm.sensor_hold_s, abs=2 * T)
     assert _true_peak(s, r) < 1.2 * s.task.force_n
-    n = len([j for j in range(1, 7) if s.arm.urdf is None or j <= 4])
+    n = 6 if s.arm.urdf is None else 4  # the Zebra-Zero, or the Alpha 5
     assert np.all(r.columns(*(f"u{j}" for j in range(1, n + 1)))[-1] == 0.0)
 
 

@@ -155,11 +155,10 @@ def test_a_urdf_arm_on_a_tilted_vehicle_draws_in_the_browser(browser, elbow_run,
 
     ramp = np.linspace(0.0, 1.0, elbow_run.t.size)
     extra = {"veh_z": -0.2 * ramp, "veh_roll": 0.3 * ramp, "veh_pitch": 0.2 * ramp}
-    run = dataclasses.replace(
-        elbow_run,
-        data=np.column_stack([elbow_run.data, *extra.values()]),
-        names=elbow_run.names + tuple(extra),
-    )
+    data = elbow_run.data.copy()  # every run logs these columns (0 for a planar vehicle)
+    for name, v in extra.items():
+        data[:, elbow_run.names.index(name)] = v
+    run = dataclasses.replace(elbow_run, data=data)
     frames = replay_frames(run, arm_of_scenario(run.scenario), zenom_mounting())
     page, errors, requested_net = _open(browser, write_replay(run, tmp_path / "replay.html"))
     try:
