@@ -61,7 +61,7 @@ def _mv6(A, x, diagonal):
             _row(A, 5, x))  # fmt: skip
 
 
-@kernel(inline=True)
+@kernel
 def restoring(veh, R_wv):
     """g(R_wv) of (3.1), (3.6): weight W at r_g, buoyancy B at r_b, on the left-hand side.
 
@@ -79,7 +79,7 @@ def restoring(veh, R_wv):
     return (-f[0], -f[1], -f[2], -m[0], -m[1], -m[2])
 
 
-@kernel(inline=True)
+@kernel
 def coriolis_times(veh, nu):
     """C(nu) nu of (3.4a) for the total inertia M: with ``(a; b) = M nu`` (3 + 3),
     ``C(nu) nu = (omega x a; v x a + omega x b)``, v and omega the halves of nu. 6-tuple."""
@@ -93,7 +93,7 @@ def coriolis_times(veh, nu):
     return (top[0], top[1], top[2], bot[0], bot[1], bot[2])
 
 
-@kernel(inline=True)
+@kernel
 def damping_times(veh, nu):
     """D(nu) nu = D_lin nu + diag(d_quad |nu|) nu, (3.5) (3.14 in 6 DOF). 6-tuple (N, N m)."""
     L = _mv6(veh.D_lin, nu, veh.D_diagonal)
@@ -137,7 +137,7 @@ def _axpy6(x, h, k):
             x[4] + h * k[4], x[5] + h * k[5])  # fmt: skip
 
 
-@kernel(inline=True)
+@kernel
 def rk4_nu6(veh, nu, tau, R_wv, v_c_w, dt):
     """nu after dt (s) by classical RK4 of :func:`nu_dot6`; tau, R_wv and v_c_w held."""
     h = 0.5 * dt
