@@ -83,7 +83,7 @@ def simulate_cli(
         raise UsageError(f"--engine: {exc}") from None
     if engine == "compiled" and not kernels_cached():
         print(
-            "uvms: compiling the simulation kernels (first run only, about 20 s) ...",
+            "uvms: compiling the simulation kernels (first run only, about a minute) ...",
             file=sys.stderr,
             flush=True,
         )
