@@ -70,9 +70,10 @@ declarations (:data:`REF_X`, :data:`OUT_E_F_Z`, ...), and Python reads them by n
   ``arm_tick`` applies the same before the law.
 - ``rov_emulation(p, kin, nu, tau, w, steps, n_mean, dt, nu_sum)``: the emulated ROV of the
   vehicle node (fig. 3.5): ``steps`` RK4 steps of dt of (3.8), the model (3.1) restricted to
-  the plane (:func:`uvms.kernels.rov6.rk4_nu6`), under ``tau`` (3,) (X, Y, N) plus the reading w
-  (6,) carried to the vehicle (4.51, :func:`uvms.kernels.reaction.tau_e`, at the kinematics
-  ``kin``); nu (3,) in place, the nu after each of the last ``n_mean`` steps added into nu_sum (3,).
+  the plane (:func:`uvms.kernels.plant.planar_rov_step`, the plant's own), under ``tau``
+  (3,) (X, Y, N) plus the reading w (6,) carried to the vehicle (4.51,
+  :func:`uvms.kernels.reaction.tau_e`, at the kinematics ``kin``); nu (3,) in place, the nu
+  after each of the last ``n_mean`` steps added into nu_sum (3,).
 """
 
 from __future__ import annotations
@@ -90,10 +91,9 @@ from uvms.kernels.frames import FRAME_SURFACE
 from uvms.kernels.health import arm_health
 from uvms.kernels.jit import entry, kernel
 from uvms.kernels.kinematics import arm_jacobians, arm_pose, mat9, vec3
-from uvms.kernels.plant import ACT_THRUSTERS
+from uvms.kernels.plant import ACT_THRUSTERS, planar_rov_step
 from uvms.kernels.reaction import tau_e
 from uvms.kernels.rotation import R_wv
-from uvms.kernels.rov6 import rk4_nu6
 from uvms.kernels.tasks import force_reference, task_reference
 from uvms.kernels.tool import contact_wrench, tare
 from uvms.kernels.vehicle import allocate_thrusters, contact_reference, nav_check, vehicle_step
@@ -310,17 +310,16 @@ def rov_emulation(p_a, kin_a, nu, tau, w, steps, n_mean, dt, nu_sum):
     p = p_a[0]
     kin = kin_a[0]
     f_v, m_v = tau_e(mat9(kin.R_vp), vec3(kin.x_p_v), (w[0], w[1], w[2], w[3], w[4], w[5]))
-    # control + contact (4.51) on X, Y, N: (3.1) restricted to the plane (kernels/plant.py)
-    tau_all = (tau[0] + f_v[0], tau[1] + f_v[1], 0.0, 0.0, 0.0, tau[2] + m_v[2])
+    tau_all = (tau[0] + f_v[0], tau[1] + f_v[1], tau[2] + m_v[2])  # control + contact (4.51)
     R = mat9(kin.R_wv)
-    v = (nu[0], nu[1], 0.0, 0.0, 0.0, nu[2])
+    v = (nu[0], nu[1], nu[2])
     for i in range(steps):
-        v = rk4_nu6(p.rov_model, v, tau_all, R, vec3(p.rov.current_w), dt)
+        v = planar_rov_step(p, v, tau_all, R, dt)  # the plant's emulation (kernels/plant)
         if i >= steps - n_mean:
             nu_sum[0] += v[0]
             nu_sum[1] += v[1]
-            nu_sum[2] += v[5]
-    nu[0], nu[1], nu[2] = v[0], v[1], v[5]
+            nu_sum[2] += v[2]
+    nu[0], nu[1], nu[2] = v
 
 
 @entry

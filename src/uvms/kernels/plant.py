@@ -75,7 +75,8 @@ from uvms.scenarios.schema import N_THRUSTERS, ArmSpec, RovSpec
 
 __all__ = [
     "PlantState", "init_plant_state", "joints_step", "measure", "joints_tick",
-    "set_planar_pose", "plant_start", "follow_and_measure", "plant_step", "plant_step_commanded",
+    "set_planar_pose", "plant_start", "follow_and_measure", "planar_rov_step", "plant_step",
+    "plant_step_commanded",
     "ACT_NOMAD", "ACT_WRENCH", "ACT_THRUSTERS",
 ]  # fmt: skip
 
@@ -278,20 +279,31 @@ def _move_vehicle(ps, p, tau_all, current):
 
 
 @kernel(inline=True)
+def planar_rov_step(p, nu, tau, R_wv, dt):
+    """The emulated ROV of the Nomad (fig. 3.5): one RK4 step over dt (s) of the vehicle model
+    (3.1) restricted to the plane, (3.8) with (3.12)-(3.14): nu (u, v, r) in v (m/s, rad/s)
+    under tau (X, Y, N) in v (N, N m, control plus tau_E), R_wv the heading's rotation (D.1,
+    9-tuple), in ``rov.current_w``. Returns the new (u, v, r); heave, roll and pitch, 0 on
+    entry, stay 0 (diagonal M). The plant's step and the runtime's vehicle node call it."""
+    nu6 = (nu[0], nu[1], 0.0, 0.0, 0.0, nu[2])
+    tau6 = (tau[0], tau[1], 0.0, 0.0, 0.0, tau[2])
+    v = rk4_nu6(p.rov_model, nu6, tau6, R_wv, vec3(p.rov.current_w), dt)
+    return (v[0], v[1], v[5])
+
+
+@kernel(inline=True)
 def plant_step(ps, kin, p, pushes, noise, u, tau, thr_u, t_next):
     """One plant step of p.d.dt under the held u (n,), tau (6,) and thr_u (8,), ending with
     :func:`measure` (module docstring)."""
     joints_tick(ps, p, u)
     e = ps.tau_e6
     act = p.rov.actuation
-    if act == ACT_NOMAD:  # (3.8) restricted to X, Y, N; the Nomad follows (fig. 3.5)
-        tau_all = (tau[0] + e[0], tau[1] + e[1], 0.0, 0.0, 0.0, tau[5] + e[5])
+    if act == ACT_NOMAD:  # (3.8) on X, Y, N plus tau_E; the Nomad follows (fig. 3.5)
         n = ps.nu
-        nu = rk4_nu6(p.rov_model, (n[0], n[1], 0.0, 0.0, 0.0, n[5]), tau_all, mat9(ps.R_wv),
-                     vec3(p.rov.current_w), p.d.dt)  # fmt: skip
-        for i in range(6):
-            n[i] = nu[i]
-        follow_and_measure(ps, kin, p, pushes, noise, (nu[0], nu[1], nu[5]), t_next)
+        nu = planar_rov_step(p, (n[0], n[1], n[5]), (tau[0] + e[0], tau[1] + e[1],
+                             tau[5] + e[5]), mat9(ps.R_wv), p.d.dt)  # fmt: skip
+        n[0], n[1], n[2], n[3], n[4], n[5] = nu[0], nu[1], 0.0, 0.0, 0.0, nu[2]
+        follow_and_measure(ps, kin, p, pushes, noise, nu, t_next)
         return
     if act == ACT_THRUSTERS:
         w = _thruster_wrench(ps, p, thr_u, t_next - p.d.dt)
